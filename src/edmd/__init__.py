@@ -6,8 +6,9 @@ Reproduces Taguchi & Takayasu (1995). Heavy modules load lazily so that light jo
 __version__ = "0.1.0"
 
 
-def simulate(spec, out=None, progress=None):
-    """Run one simulation described by a `RunSpec`; write `out` (HDF5) if given; return a `Run`."""
+def simulate(spec, out=None, progress=None, initial=None):
+    """Run one simulation described by a `RunSpec`; write `out` (HDF5) if given; return a
+    `Run`. See `edmd.runner.simulate`."""
     from .runner import simulate as _simulate
 
-    return _simulate(spec, out=out, progress=progress)
+    return _simulate(spec, out=out, progress=progress, initial=initial)

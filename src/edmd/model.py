@@ -45,6 +45,7 @@ class RunSpec:
     trace_start: int = 0
     trace_disks: list[int] = field(default_factory=list)
     record_pressure: bool = False
+    record_pairs: bool = False  # the (i, j) of every disk-disk collision, in order
     # Numerics. The segment length fixes where velocities are renormalised and checkpoints
     # may be written; it changes round-off only, never the physics.
     segment_collisions: int = 0  # 0: automatic (max(65536, 32 N))

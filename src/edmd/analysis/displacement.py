@@ -1,0 +1,192 @@
+"""Displacement fields over long intervals and their eddies (paper Fig. 6).
+
+The paper shows Delta x_i(n) = x_i(n + dn) - x_i(n), dn = 20 x 256 collisions, and sees
+"eddy like structure", a long-range correlation of the time-averaged motion. Here the claim
+is made quantitative: bin the displacements on a grid, take the vorticity of the cell means,
+and compare the enstrophy with the same field after permuting displacements among disks
+(which keeps every displacement and every position, and destroys only their pairing).
+
+Box convention: the box is [0, box_width] x [0, box_height] (engine coordinates). Grids are
+indexed [iy, ix] (row = y), like an image with origin="lower".
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def displacement_field(pos_a, pos_b):
+    """Delta x_i = pos_b_i - pos_a_i for positions [N, 2] at two times.
+
+    For periodic runs pass the unwrapped positions the engine stores (docs/run-file.md), so
+    a disk crossing the boundary does not show a jump of one box length.
+    """
+    a = np.asarray(pos_a, dtype=float)
+    b = np.asarray(pos_b, dtype=float)
+    if a.shape != b.shape or a.shape[-1] != 2:
+        raise ValueError(f"positions must both be [N, 2], got {a.shape} and {b.shape}")
+    return b - a
+
+
+def _cells(n_cells) -> tuple[int, int]:
+    nx, ny = (n_cells, n_cells) if np.isscalar(n_cells) else n_cells
+    return int(nx), int(ny)
+
+
+def coarse_grained_field(positions, displacements, box_width, box_height, n_cells, periodic=False):
+    """Mean displacement per grid cell (nx x ny cells; n_cells an int or (nx, ny)).
+
+    Each disk is assigned to the cell containing its position (use the start positions, or
+    midpoints, consistently); positions are wrapped into the box when `periodic`, clipped
+    onto the edge cells otherwise. Empty cells are NaN.
+    Returns (x_centres [nx], y_centres [ny], ux [ny, nx], uy [ny, nx], counts [ny, nx]).
+    """
+    nx, ny = _cells(n_cells)
+    p = np.asarray(positions, dtype=float)
+    u = np.asarray(displacements, dtype=float)
+    dx, dy = box_width / nx, box_height / ny
+    x, y = p[:, 0], p[:, 1]
+    if periodic:
+        x, y = np.mod(x, box_width), np.mod(y, box_height)
+    ix = np.clip((x / dx).astype(int), 0, nx - 1)
+    iy = np.clip((y / dy).astype(int), 0, ny - 1)
+    flat = iy * nx + ix
+    counts = np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = np.bincount(flat, u[:, 0], nx * ny).reshape(ny, nx) / counts
+        uy = np.bincount(flat, u[:, 1], nx * ny).reshape(ny, nx) / counts
+    xc = (np.arange(nx) + 0.5) * dx
+    yc = (np.arange(ny) + 0.5) * dy
+    return xc, yc, ux, uy, counts
+
+
+def _vorticity_of_grid(ux, uy, dx, dy, periodic=False, boundary="one_sided"):
+    """omega = d(uy)/dx - d(ux)/dy on a cell grid [iy, ix]."""
+    if periodic:
+        duy_dx = (np.roll(uy, -1, axis=1) - np.roll(uy, 1, axis=1)) / (2.0 * dx)
+        dux_dy = (np.roll(ux, -1, axis=0) - np.roll(ux, 1, axis=0)) / (2.0 * dy)
+        return duy_dx - dux_dy
+    # Centred differences inside; at the walls numpy's first-order one-sided differences.
+    omega = np.gradient(uy, dx, axis=1) - np.gradient(ux, dy, axis=0)
+    if boundary == "nan":
+        omega[0, :] = omega[-1, :] = omega[:, 0] = omega[:, -1] = np.nan
+    elif boundary != "one_sided":
+        raise ValueError(f"boundary must be 'one_sided' or 'nan', got {boundary!r}")
+    return omega
+
+
+def coarse_grained_vorticity(
+    positions, displacements, box_width, box_height, n_cells, periodic=False, boundary="one_sided"
+):
+    """Vorticity omega = d(u_y)/dx - d(u_x)/dy of the cell-mean displacement field [ny, nx].
+
+    u is the displacement (a velocity integrated over dn), so omega is twice the mean
+    rotation angle of a neighbourhood over the interval: u = (-y, x) gives omega = 2.
+    Derivatives are centred differences between neighbouring cells. Boundary handling:
+    periodic=True wraps around; otherwise boundary="one_sided" (default) uses first-order
+    one-sided differences in the edge cells, boundary="nan" leaves them NaN. Any difference
+    touching an empty cell is NaN.
+    """
+    nx, ny = _cells(n_cells)
+    _, _, ux, uy, _ = coarse_grained_field(
+        positions, displacements, box_width, box_height, (nx, ny), periodic=periodic
+    )
+    return _vorticity_of_grid(ux, uy, box_width / nx, box_height / ny, periodic, boundary)
+
+
+def _enstrophy_ratio(positions, displacements, box_width, box_height, nx, ny, periodic, boundary):
+    omega = coarse_grained_vorticity(
+        positions, displacements, box_width, box_height, (nx, ny), periodic, boundary
+    )
+    cell_area = (box_width / nx) * (box_height / ny)
+    return np.nanmean(omega**2) * cell_area / np.mean(np.sum(displacements**2, axis=1))
+
+
+def eddy_strength(
+    positions,
+    displacements,
+    box_width,
+    box_height,
+    n_cells,
+    rng,
+    n_shuffles: int = 200,
+    periodic=False,
+    boundary="one_sided",
+) -> dict:
+    """Coarse-grained enstrophy of the displacement field against a shuffled null.
+
+    Strength S = <omega^2>_cells * (cell area) / <|Delta x|^2>_disks: dimensionless, the
+    rotational part of the cell-mean field relative to the typical displacement.
+    Null: the same displacements randomly permuted among the disks, `n_shuffles` times.
+    Permuting keeps the denominator, so S / S_null compares enstrophies directly; cells of
+    m disks carry noise ~ 1/m in S_null, which is why a null is needed at all.
+
+    Returns dict: strength, null_mean, null_std, ratio (= strength / null_mean),
+    ratio_err (= null_std / null_mean: the spread the ratio has when there are no eddies;
+    a single field gives no other error), z_score (= (strength - null_mean) / null_std),
+    p_value (= (1 + #{S_null >= S}) / (1 + n_shuffles)), null (array of S_null).
+    """
+    nx, ny = _cells(n_cells)
+    p = np.asarray(positions, dtype=float)
+    u = np.asarray(displacements, dtype=float)
+    args = (box_width, box_height, nx, ny, periodic, boundary)
+    strength = _enstrophy_ratio(p, u, *args)
+    null = np.array(
+        [_enstrophy_ratio(p, u[rng.permutation(len(u))], *args) for _ in range(n_shuffles)]
+    )
+    null_mean, null_std = float(null.mean()), float(null.std(ddof=1))
+    return {
+        "strength": float(strength),
+        "null_mean": null_mean,
+        "null_std": null_std,
+        "ratio": float(strength / null_mean),
+        "ratio_err": null_std / null_mean,
+        "z_score": float((strength - null_mean) / null_std),
+        "p_value": float((1 + np.sum(null >= strength)) / (1 + n_shuffles)),
+        "null": null,
+    }
+
+
+def displacement_correlation(
+    positions, displacements, r_bins, use_directions=True, subtract_mean=True, periodic_box=None
+):
+    """Spatial correlation C(r) = < u_i . u_j > over pairs i < j with |x_i - x_j| in each r bin.
+
+    use_directions=True (default): u_i = Delta x_i / |Delta x_i|, the unit direction, so
+    C = <cos(angle between displacements)>: 1 aligned, 0 independent, < 0 counter-moving
+    (an eddy of diameter D gives C(r ~ D) < 0). use_directions=False: C is normalised by
+    <|u|^2> instead. subtract_mean=True removes the mean displacement first, so a drift of
+    the whole packing does not pass for long-range correlation. periodic_box=(W, H) uses
+    minimum-image distances.
+
+    Returns (r_centres, C, C_err, pair_counts). C_err = std / sqrt(pairs) per bin, a lower
+    bound (pairs sharing a disk are not independent). Empty bins give NaN.
+    """
+    p = np.asarray(positions, dtype=float)
+    u = np.asarray(displacements, dtype=float)
+    if subtract_mean:
+        u = u - u.mean(axis=0)
+    if use_directions:
+        norm = np.linalg.norm(u, axis=1)
+        ok = norm > 0
+        p, u = p[ok], u[ok] / norm[ok, None]
+    else:
+        u = u / np.sqrt(np.mean(np.sum(u**2, axis=1)))
+    i, j = np.triu_indices(len(p), k=1)
+    sep = p[i] - p[j]
+    if periodic_box is not None:
+        box = np.asarray(periodic_box, dtype=float)
+        sep -= box * np.round(sep / box)
+    r = np.hypot(sep[:, 0], sep[:, 1])
+    prod = np.sum(u[i] * u[j], axis=1)
+    edges = np.asarray(r_bins, dtype=float)
+    nb = edges.size - 1
+    b = np.searchsorted(edges, r, side="right") - 1
+    inside = (b >= 0) & (b < nb)
+    b, prod = b[inside], prod[inside]
+    counts = np.bincount(b, minlength=nb)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = np.bincount(b, prod, nb) / counts
+        var = np.bincount(b, prod**2, nb) / counts - mean**2
+        err = np.sqrt(np.maximum(var, 0.0) / counts)
+    return 0.5 * (edges[1:] + edges[:-1]), mean, err, counts

@@ -1,0 +1,103 @@
+"""The energy dissipation rate eps (paper: varepsilon) and the exponential decay of E.
+
+The paper defines eps = -(1/n_tot) sum_n log[E(n+1)/E(n)]. The sum telescopes, so
+eps = -(log E(n_end) - log E(n_start)) / (n_end - n_start): only the two end points matter,
+and the run file stores log E directly (E itself underflows; MODEL.md).
+
+Index convention: `log_E[k]` is log E after k * stride time steps (docs/run-file.md,
+`/energy/log_E` with attribute `stride`). Indices `n_start`, `n_end` and `window` count
+entries of `log_E`; rates are per time step (per collision), i.e. divided by `stride`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _entry(index: int | None, length: int, default: int) -> int:
+    """Resolve a Python-style (possibly negative or None) index into [0, length)."""
+    if index is None:
+        return default
+    k = int(index)
+    if k < 0:
+        k += length
+    if not 0 <= k < length:
+        raise IndexError(f"index {index} out of range for log_E of length {length}")
+    return k
+
+
+def dissipation_rate(log_E, n_start: int = 0, n_end: int | None = None, stride: int = 1) -> float:
+    """eps = -(log E[n_end] - log E[n_start]) / ((n_end - n_start) * stride).
+
+    The paper's sum of per-collision log-ratios telescopes to this, so it is exact, not an
+    approximation. `n_end=None` means the last entry. Per time step (collision).
+    """
+    log_E = np.asarray(log_E, dtype=float)
+    k0 = _entry(n_start, log_E.size, 0)
+    k1 = _entry(n_end, log_E.size, log_E.size - 1)
+    if k1 <= k0:
+        raise ValueError(f"need n_end > n_start, got {k0} and {k1}")
+    return float(-(log_E[k1] - log_E[k0]) / ((k1 - k0) * stride))
+
+
+def windowed_dissipation_rates(log_E, window: int, stride: int = 1):
+    """eps in consecutive, non-overlapping windows of `window` entries (drift of eps with n_col).
+
+    Window j spans entries [j w, (j+1) w]; its rate is the telescoped eps over that span.
+    Returns (centres, eps): centres in time steps (entry index * stride), eps per time step.
+    A trailing partial window is dropped so every rate has the same averaging length.
+    """
+    log_E = np.asarray(log_E, dtype=float)
+    window = int(window)
+    if window < 1:
+        raise ValueError(f"window must be >= 1, got {window}")
+    n_windows = (log_E.size - 1) // window
+    if n_windows < 1:
+        raise ValueError(f"log_E has {log_E.size} entries, too few for window {window}")
+    edges = np.arange(n_windows + 1) * window
+    eps = -np.diff(log_E[edges]) / (window * stride)
+    centres = (edges[:-1] + 0.5 * window) * stride
+    return centres, eps
+
+
+def ensemble_dissipation_rate(eps_values):
+    """(mean, standard error) of eps over independent runs: SE = std(ddof=1) / sqrt(n).
+
+    The standard error is NaN for a single run (no spread to estimate it from).
+    """
+    eps = np.asarray(eps_values, dtype=float).ravel()
+    if eps.size == 0:
+        raise ValueError("need at least one eps value")
+    mean = float(eps.mean())
+    if eps.size == 1:
+        return mean, float("nan")
+    return mean, float(eps.std(ddof=1) / np.sqrt(eps.size))
+
+
+def exponential_fit_quality(log_E, n_start: int = 0, stride: int = 1) -> dict:
+    """Least-squares line log E = intercept + slope * n over entries n_start.., n in time steps.
+
+    "E decays exponentially" (Fig. 2) means log E is a line; the slope is -eps_fit. R^2 is
+    close to 1 for any strongly decaying series, so the rms residual (the size of log E~'s
+    wander about the line, in units of log E) is the informative number.
+
+    Returns dict: slope, intercept, eps_fit (= -slope), r_squared, rms_residual, n_points.
+    """
+    log_E = np.asarray(log_E, dtype=float)
+    k0 = _entry(n_start, log_E.size, 0)
+    y = log_E[k0:]
+    if y.size < 3:
+        raise ValueError("need at least 3 points to judge a straight-line fit")
+    n = (k0 + np.arange(y.size)) * float(stride)
+    slope, intercept = np.polyfit(n, y, 1)
+    residual = y - (intercept + slope * n)
+    ss_res = float(np.sum(residual**2))
+    ss_tot = float(np.sum((y - y.mean()) ** 2))
+    return {
+        "slope": float(slope),
+        "intercept": float(intercept),
+        "eps_fit": float(-slope),
+        "r_squared": 1.0 - ss_res / ss_tot if ss_tot > 0 else float("nan"),
+        "rms_residual": float(np.sqrt(ss_res / y.size)),
+        "n_points": int(y.size),
+    }

@@ -1,0 +1,150 @@
+"""Single-disk velocity spectra: the paper's claim that they are Lorentzian.
+
+A Lorentzian P(f) = A / (1 + (2 pi f tau)^2) is the spectrum of an exponentially decaying
+autocorrelation C(t) = exp(-|t| / tau), so the paper reads it as "individual motion stays
+chaotic" and says it cannot tell e = 1 from e = 0.5. Both routes to tau are here: a fit of
+the spectrum and an exponential fit of the autocorrelation.
+
+Discrete-time note: a series with C(k) = rho^k (AR(1), rho = exp(-dt / tau)) has
+P ~ 1 / (1 + 4 rho sin^2(pi f dt) / (1 - rho)^2): Lorentzian with tau_L = sqrt(rho) dt /
+(1 - rho) = tau (1 - dt^2 / (24 tau^2) + ...) at low f, but flattening near Nyquist.
+Fit Lorentzians below ~0.1 / dt.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .spectra import power_spectrum
+
+
+def _series(v) -> np.ndarray:
+    """Time on axis 0, every other axis (disks, components) a separate series: [n, M]."""
+    v = np.asarray(v, dtype=float)
+    return v.reshape(v.shape[0], -1).T
+
+
+def velocity_spectrum(v, dt: float = 1.0, segment_length: int | None = None, window="hann"):
+    """Averaged power spectrum of velocity series v [M] or [M, ...] (time on axis 0).
+
+    Every column (disk, component) is one series; with `segment_length` each is further cut
+    into non-overlapping segments of that length, and all spectra are averaged
+    (`spectra.power_spectrum`, density normalisation). Returns (f, P, P_sem).
+    """
+    x = _series(v)
+    if segment_length is not None:
+        n_per = x.shape[1] // segment_length
+        if n_per < 1:
+            raise ValueError(f"series of {x.shape[1]} points is shorter than {segment_length}")
+        x = x[:, : n_per * segment_length].reshape(-1, segment_length)
+    return power_spectrum(x, dt=dt, window=window)
+
+
+def lorentzian(f, A: float, tau: float):
+    """P(f) = A / (1 + (2 pi f tau)^2)."""
+    return A / (1.0 + (2.0 * np.pi * np.asarray(f, dtype=float) * tau) ** 2)
+
+
+def fit_lorentzian(f, P, P_err=None, fmin=None, fmax=None) -> dict:
+    """Fit P(f) = A / (1 + (2 pi f tau)^2) by least squares on log P (f > 0 only).
+
+    Log space because a periodogram's relative error is the same at every frequency, so
+    equal weights in log P are the right ones (given `P_err`, weights 1/(P_err/P)^2 and an
+    absolute error scale are used instead). Errors: sqrt of the diagonal of the fit
+    covariance (scipy.optimize.curve_fit, parameters log A and log tau, propagated); a
+    taper correlates neighbouring frequencies, so treat it as somewhat low.
+    A is the geometric-mean amplitude: low by ~1/(2K) for a mean of K periodograms;
+    tau is unaffected. Returns dict: tau, tau_err, A, A_err, n_points, rms_log_residual.
+    """
+    from scipy.optimize import curve_fit  # lazy: keep package import cheap
+
+    f = np.asarray(f, dtype=float)
+    P = np.asarray(P, dtype=float)
+    keep = (f > 0) & (P > 0)
+    if fmin is not None:
+        keep &= f >= fmin
+    if fmax is not None:
+        keep &= f <= fmax
+    fk, lp = f[keep], np.log(P[keep])
+    if fk.size < 3:
+        raise ValueError("need at least 3 positive frequencies to fit a Lorentzian")
+
+    def model(freq, log_A, log_tau):
+        return log_A - np.log1p((2.0 * np.pi * freq * np.exp(log_tau)) ** 2)
+
+    # Start: plateau from the lowest frequencies, corner where P falls to half of it.
+    A0 = np.exp(np.mean(lp[: max(3, fk.size // 50)]))
+    below = np.nonzero(lp < np.log(A0 / 2.0))[0]
+    f_half = fk[below[0]] if below.size else fk[-1]
+    p0 = (np.log(A0), np.log(1.0 / (2.0 * np.pi * f_half)))
+    sigma = None if P_err is None else np.asarray(P_err, dtype=float)[keep] / P[keep]
+    popt, pcov = curve_fit(model, fk, lp, p0=p0, sigma=sigma, absolute_sigma=P_err is not None)
+    A, tau = np.exp(popt)
+    err = np.sqrt(np.diag(pcov))
+    resid = lp - model(fk, *popt)
+    return {
+        "tau": float(tau),
+        "tau_err": float(tau * err[1]),
+        "A": float(A),
+        "A_err": float(A * err[0]),
+        "n_points": int(fk.size),
+        "rms_log_residual": float(np.sqrt(np.mean(resid**2))),
+    }
+
+
+def autocorrelation(v, max_lag: int | None = None):
+    """Normalised autocorrelation C(k) = <d_j d_(j+k)> / <d_j^2>, d = v - mean, per series.
+
+    v [M] or [M, ...] (time on axis 0). Estimated by FFT with the unbiased 1/(M - k) norm.
+    Returns (lags, C) with C of shape [n_series, max_lag + 1] (default max_lag = M // 4).
+    """
+    x = _series(v)
+    x = x - x.mean(axis=1, keepdims=True)
+    n = x.shape[1]
+    max_lag = n // 4 if max_lag is None else int(max_lag)
+    size = 1 << int(np.ceil(np.log2(2 * n)))  # zero-pad: linear, not circular, correlation
+    spec = np.fft.rfft(x, n=size, axis=1)
+    acov = np.fft.irfft(np.abs(spec) ** 2, n=size, axis=1)[:, : max_lag + 1]
+    acov /= n - np.arange(max_lag + 1)
+    return np.arange(max_lag + 1), acov / acov[:, :1]
+
+
+def _exp_decay_fit(lags, c):
+    slope, intercept = np.polyfit(lags, np.log(c), 1)
+    return -1.0 / slope, np.exp(intercept)
+
+
+def autocorrelation_time(
+    v, dt: float = 1.0, c_min: float = 0.1, max_lag: int | None = None
+) -> dict:
+    """tau from C(k) = amplitude * exp(-k dt / tau), a line fit of log C over C > c_min.
+
+    The fit uses lags from 0 up to (not including) the first lag where the series-averaged C
+    falls below `c_min` (below it, noise dominates log C). Error: with several series
+    (columns of v), the standard error of the per-series tau fitted on the same lags; with
+    one series, the line fit's covariance error (an underestimate: C(k) values are
+    correlated). Returns dict: tau, tau_err, amplitude, n_lags, lags, acf (series mean).
+    """
+    lags, c = autocorrelation(v, max_lag=max_lag)
+    mean_c = c.mean(axis=0)
+    low = np.nonzero(mean_c < c_min)[0]
+    k_end = int(low[0]) if low.size else lags.size
+    if k_end < 4:
+        raise ValueError(f"C falls below c_min={c_min} within {k_end} lags: sample more often")
+    fit_lags = lags[:k_end].astype(float)
+    tau, amplitude = _exp_decay_fit(fit_lags, mean_c[:k_end])
+    if c.shape[0] > 1:
+        rows = c[:, :k_end]
+        taus = [_exp_decay_fit(fit_lags, row)[0] for row in rows if np.all(row > 0)]
+        tau_err = np.std(taus, ddof=1) / np.sqrt(len(taus)) if len(taus) > 1 else np.nan
+    else:
+        (slope, _), cov = np.polyfit(fit_lags, np.log(mean_c[:k_end]), 1, cov=True)
+        tau_err = np.sqrt(cov[0, 0]) / slope**2
+    return {
+        "tau": float(tau * dt),
+        "tau_err": float(tau_err * dt),
+        "amplitude": float(amplitude),
+        "n_lags": k_end,
+        "lags": lags * dt,
+        "acf": mean_c,
+    }

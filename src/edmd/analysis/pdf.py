@@ -1,0 +1,143 @@
+"""Velocity distributions (paper Fig. 5: the PDF of v~_x is non-Gaussian, exponential-like).
+
+MODEL.md: pooling snapshots of different energy inflates kurtosis (a mixture of Gaussians
+of different widths is not Gaussian), so report per-snapshot-normalised PDFs beside pooled
+ones; uniform initial velocities have kurtosis 1.8 (excess -1.2), so skip a transient.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def velocity_pdf(samples, bins=50, value_range=None):
+    """Histogram density of all values in `samples` with its counting (Poisson) error.
+
+    density_b = n_b / (n_total * width_b), error_b = sqrt(n_b) / (n_total * width_b).
+    `bins` and `value_range` as numpy.histogram's bins and range. Returns (centres, density, error).
+    """
+    x = np.asarray(samples, dtype=float).ravel()
+    counts, edges = np.histogram(x, bins=bins, range=value_range)
+    norm = x.size * np.diff(edges)
+    return 0.5 * (edges[1:] + edges[:-1]), counts / norm, np.sqrt(counts) / norm
+
+
+def excess_kurtosis(x, method: str = "delta", rng=None, n_boot: int = 1000):
+    """Excess kurtosis g2 = m4 / m2^2 - 3 (sample central moments) and its standard error.
+
+    g2 = 0 for a Gaussian, 3 for an exponential (Laplace) PDF, -1.2 for a uniform one.
+    Error, method="delta" (default): the large-sample (delta-method) formula for any
+    distribution with a finite 8th moment, from the influence function of g2,
+        IF_i = (d_i^4 - m4 - 4 m3 d_i) / m2^2 - 2 m4 (d_i^2 - m2) / m2^3,  d_i = x_i - mean,
+    SE = std(IF) / sqrt(n); for a Gaussian this reduces to the textbook sqrt(24 / n).
+    method="bootstrap": std of g2 over `n_boot` resamples drawn with `rng`.
+    Both assume independent samples; velocities of one snapshot are weakly correlated.
+    For heavy tails and small n the single-sample error scatters widely (it rests on the
+    sample 8th moment) and is more often low than high; its rms over samples is unbiased.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    if x.size < 4:
+        raise ValueError("need at least 4 samples")
+    d = x - x.mean()
+    m2, m3, m4 = (np.mean(d**k) for k in (2, 3, 4))
+    g2 = m4 / m2**2 - 3.0
+    if method == "delta":
+        influence = (d**4 - m4 - 4.0 * m3 * d) / m2**2 - 2.0 * m4 * (d**2 - m2) / m2**3
+        return float(g2), float(influence.std() / np.sqrt(x.size))
+    if method == "bootstrap":
+        if rng is None:
+            raise ValueError("method='bootstrap' needs rng")
+        boot = np.empty(n_boot)
+        for b in range(n_boot):
+            r = rng.choice(x, size=x.size, replace=True)
+            r = r - r.mean()
+            boot[b] = np.mean(r**4) / np.mean(r**2) ** 2 - 3.0
+        return float(g2), float(boot.std(ddof=1))
+    raise ValueError(f"method must be 'delta' or 'bootstrap', got {method!r}")
+
+
+def per_snapshot_normalised(v):
+    """Each snapshot's velocity components divided by that snapshot's rms component.
+
+    v: [S, N, 2] (or [S, ...]); snapshot s is divided by sqrt(mean over disks and components
+    of v_s^2) = sqrt(E_s / N) in 2D, so every snapshot has unit mean-square component and the
+    pooled PDF shows the shape of the distribution, not the spread of snapshot energies.
+    """
+    v = np.asarray(v, dtype=float)
+    axes = tuple(range(1, v.ndim))
+    rms = np.sqrt(np.mean(v**2, axis=axes, keepdims=True))
+    return v / rms
+
+
+def fit_gaussian(x, loc: float | None = 0.0) -> dict:
+    """Maximum-likelihood Gaussian P(v) = exp(-(v - mu)^2 / (2 s^2)) / sqrt(2 pi s^2).
+
+    loc=0 fixes mu = 0 (velocity components are symmetric; one free parameter, as for
+    `fit_exponential`); loc=None fits mu = mean. MLE s^2 = mean((v - mu)^2).
+    Returns dict: mu, sigma, n_params, log_likelihood, log_likelihood_per_sample, aic, n.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    mu = float(x.mean()) if loc is None else float(loc)
+    var = float(np.mean((x - mu) ** 2))
+    loglik = -0.5 * x.size * (np.log(2.0 * np.pi * var) + 1.0)
+    k = 2 if loc is None else 1
+    return _fit_result(x.size, k, loglik, mu=mu, sigma=np.sqrt(var))
+
+
+def fit_exponential(x, loc: float | None = 0.0) -> dict:
+    """Maximum-likelihood exponential (Laplace) PDF P(v) = exp(-|v - mu| / b) / (2 b).
+
+    The paper's "exponential distribution" for a signed velocity. loc=0 fixes mu = 0;
+    loc=None fits mu = median. MLE b = mean |v - mu|. Same keys as `fit_gaussian`, with b.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    mu = float(np.median(x)) if loc is None else float(loc)
+    b = float(np.mean(np.abs(x - mu)))
+    loglik = -x.size * (np.log(2.0 * b) + 1.0)
+    k = 2 if loc is None else 1
+    return _fit_result(x.size, k, loglik, mu=mu, b=b)
+
+
+def _fit_result(n: int, k: int, loglik: float, **params) -> dict:
+    out = {key: float(val) for key, val in params.items()}
+    out.update(
+        n_params=k,
+        log_likelihood=float(loglik),
+        log_likelihood_per_sample=float(loglik / n),
+        aic=float(2 * k - 2 * loglik),
+        n=int(n),
+    )
+    return out
+
+
+def gaussian_density(v, mu: float, sigma: float):
+    """Gaussian PDF at v (for overlaying `fit_gaussian` on a histogram)."""
+    v = np.asarray(v, dtype=float)
+    return np.exp(-0.5 * ((v - mu) / sigma) ** 2) / (np.sqrt(2.0 * np.pi) * sigma)
+
+
+def exponential_density(v, mu: float, b: float):
+    """Laplace PDF exp(-|v - mu| / b) / (2 b) at v (for overlaying `fit_exponential`)."""
+    v = np.asarray(v, dtype=float)
+    return np.exp(-np.abs(v - mu) / b) / (2.0 * b)
+
+
+def compare_gaussian_exponential(x, loc: float | None = 0.0) -> dict:
+    """Which of the two fits describes x better: both fits and their log-likelihood difference.
+
+    delta_loglik_per_sample = (log L_exp - log L_gauss) / n: > 0 favours the exponential.
+    Its standard error is the std of the per-sample log-density difference / sqrt(n)
+    (a Vuong-type test for non-nested models); `preferred` is the model with lower AIC.
+    """
+    x = np.asarray(x, dtype=float).ravel()
+    g, e = fit_gaussian(x, loc), fit_exponential(x, loc)
+    diff = np.log(exponential_density(x, e["mu"], e["b"])) - np.log(
+        gaussian_density(x, g["mu"], g["sigma"])
+    )
+    return {
+        "gaussian": g,
+        "exponential": e,
+        "delta_loglik_per_sample": float(diff.mean()),
+        "delta_loglik_per_sample_err": float(diff.std(ddof=1) / np.sqrt(x.size)),
+        "preferred": "exponential" if e["aic"] < g["aic"] else "gaussian",
+    }

@@ -1,0 +1,54 @@
+"""The paper's scaled state: quantities with the mean exponential decay divided out.
+
+E~ = E exp(eps n_col) and v~ = v exp(eps n_col / 2) (MODEL.md: the paper's printed
+v exp(sqrt(eps) n_col) contradicts E~ and is a typo). Everything is done in log space
+because E itself underflows a double in long runs.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def scaled_log_energy(log_E, eps: float, n0: int = 0, stride: int = 1):
+    """log E~(n) = log E(n) + eps n, with n = n0 + k * stride for entry k of `log_E`.
+
+    `n0` is the time step of entry 0 (use it when `log_E` is a slice of a longer record).
+    """
+    log_E = np.asarray(log_E, dtype=float)
+    n = n0 + stride * np.arange(log_E.size, dtype=float)
+    return log_E + eps * n
+
+
+def scaled_energy(log_E, eps: float, n0: int = 0, stride: int = 1, normalise: str = "mean"):
+    """E~ normalised to be of order one, computed without overflow.
+
+    normalise="mean" (default, for plots and spectra): E~ / <E~>, so the series has mean 1
+    and its fluctuation is read directly as a fraction of the mean (the paper's Fig. 3 claim).
+    normalise="initial": E~ / E~(entry 0) = E~ / E_0 * exp(-eps n0).
+    """
+    log_tilde = scaled_log_energy(log_E, eps, n0=n0, stride=stride)
+    if normalise == "mean":
+        shifted = np.exp(log_tilde - log_tilde.max())  # <= 1: no overflow
+        return shifted / shifted.mean()
+    if normalise == "initial":
+        return np.exp(log_tilde - log_tilde[0])
+    raise ValueError(f"normalise must be 'mean' or 'initial', got {normalise!r}")
+
+
+def scaled_velocities(velocities, log_velocity_unit, n_col, eps: float):
+    """v~ = v_stored * exp(log_velocity_unit + eps n_col / 2).
+
+    velocities: [S, N, 2] snapshots or [M, D, 2] traces (time on axis 0), in the engine's
+    current unit; log_velocity_unit and n_col: [S] (one per time). The exponent is summed
+    before exponentiating, so a physical velocity that would underflow never appears.
+    """
+    v = np.asarray(velocities, dtype=float)
+    log_unit = np.asarray(log_velocity_unit, dtype=float)
+    n = np.asarray(n_col, dtype=float)
+    if log_unit.shape != (v.shape[0],) or n.shape != (v.shape[0],):
+        raise ValueError(
+            f"log_velocity_unit {log_unit.shape} and n_col {n.shape} must be ({v.shape[0]},)"
+        )
+    factor = np.exp(log_unit + 0.5 * eps * n)
+    return v * factor.reshape((-1,) + (1,) * (v.ndim - 1))

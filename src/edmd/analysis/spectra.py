@@ -1,0 +1,147 @@
+"""Power spectra and their log-log slopes (paper Fig. 4: E~ has a spectrum close to 1/f^2).
+
+Protocol (paper): sample E~ every 10 collisions, 1024 points per sample, average the
+spectra of 10 samples. MODEL.md asks for averaged windowed periodograms, slopes fitted on
+log-binned spectra with error bars, and a comparison with a null model: a random walk made
+of the same per-collision log-losses in shuffled order, which also gives 1/f^2.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def _window(window, length: int) -> np.ndarray:
+    """Taper of `length` points: "hann" (periodic), None/"boxcar", an array, or a scipy name."""
+    if window is None or (isinstance(window, str) and window in ("boxcar", "rectangular", "none")):
+        return np.ones(length)
+    if isinstance(window, str) and window == "hann":
+        # Periodic Hann (as scipy.signal.get_window): exact DFT-bin leakage of 3 bins.
+        return 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(length) / length)
+    if isinstance(window, str) or isinstance(window, tuple):
+        from scipy.signal import get_window  # lazy: scipy.signal is slow to import
+
+        return get_window(window, length)
+    w = np.asarray(window, dtype=float)
+    if w.shape != (length,):
+        raise ValueError(f"window array has shape {w.shape}, need ({length},)")
+    return w
+
+
+def power_spectrum(segments, dt: float = 1.0, window="hann"):
+    """Averaged one-sided power spectral density of equal-length segments [n_segments, L].
+
+    Each segment x_j (j = 0..L-1) has its mean removed and is tapered by w_j; then
+        P(f_k) = c_k * dt * |sum_j w_j x_j exp(-2 pi i j k / L)|^2 / sum_j w_j^2,
+    f_k = k / (L dt), k = 0..L//2, c_k = 2 except c = 1 at f = 0 and (L even) at Nyquist.
+    This is the density normalisation (scipy.signal.periodogram, scaling="density"):
+    sum_k P(f_k) df = variance of x for white noise, whatever the window.
+
+    Returns (f, P_mean, P_sem): P averaged over segments and its standard error
+    std(ddof=1)/sqrt(n_segments) (NaN for a single segment).
+    """
+    x = np.atleast_2d(np.asarray(segments, dtype=float))
+    n_seg, length = x.shape
+    if length < 2:
+        raise ValueError("segments must have at least 2 points")
+    w = _window(window, length)
+    x = (x - x.mean(axis=1, keepdims=True)) * w
+    spectrum = np.abs(np.fft.rfft(x, axis=1)) ** 2 * (dt / np.sum(w**2))
+    spectrum[:, 1:] *= 2.0  # one-sided: fold negative frequencies onto positive ones
+    if length % 2 == 0:
+        spectrum[:, -1] /= 2.0  # the Nyquist bin has no negative-frequency partner
+    f = np.fft.rfftfreq(length, d=dt)
+    mean = spectrum.mean(axis=0)
+    sem = spectrum.std(axis=0, ddof=1) / np.sqrt(n_seg) if n_seg > 1 else np.full_like(mean, np.nan)
+    return f, mean, sem
+
+
+def log_binned_spectrum(f, P, fmin=None, fmax=None, n_bins: int = 12, P_err=None):
+    """Average log10 P in bins equally spaced in log10 f over [fmin, fmax] (f > 0 only).
+
+    Bin value: mean of log10 P over the frequencies in the bin (geometric mean; for an
+    averaged periodogram its bias is the same in every bin, so slopes are unaffected), at the
+    bin's mean log10 f. Bin error: from `P_err` when given, sigma_log = P_err / (P ln 10)
+    per frequency, combined as sqrt(sum sigma^2) / m; otherwise the per-frequency scatter of
+    log10 P about the bin means, pooled over all bins, divided by sqrt(m).
+    Empty bins are dropped. Returns (log10_f, log10_P, log10_P_err, counts).
+    """
+    f = np.asarray(f, dtype=float)
+    P = np.asarray(P, dtype=float)
+    keep = (f > 0) & (P > 0)
+    if fmin is not None:
+        keep &= f >= fmin
+    if fmax is not None:
+        keep &= f <= fmax
+    if keep.sum() < 3:
+        raise ValueError("fewer than 3 positive frequencies in the fit range")
+    lf, lp = np.log10(f[keep]), np.log10(P[keep])
+    edges = np.linspace(lf.min(), lf.max(), n_bins + 1)
+    idx = np.clip(np.searchsorted(edges, lf, side="right") - 1, 0, n_bins - 1)
+    counts = np.bincount(idx, minlength=n_bins)
+    used = counts > 0
+    m = counts[used]
+    x = (np.bincount(idx, lf, n_bins)[used]) / m
+    y = (np.bincount(idx, lp, n_bins)[used]) / m
+    if P_err is not None:
+        s = np.asarray(P_err, dtype=float)[keep] / (P[keep] * np.log(10.0))
+        err = np.sqrt(np.bincount(idx, s**2, n_bins)[used]) / m
+    else:
+        resid = lp - (np.bincount(idx, lp, n_bins) / np.maximum(counts, 1))[idx]
+        dof = lp.size - used.sum()
+        if dof < 1:
+            raise ValueError("every bin holds one point: pass P_err or use fewer bins")
+        sigma_point = np.sqrt(np.sum(resid**2) / dof)
+        err = sigma_point / np.sqrt(m)
+    return x, y, err, m
+
+
+def loglog_slope(f, P, fmin=None, fmax=None, n_bins: int = 12, P_err=None):
+    """Slope alpha of log10 P = c + alpha log10 f (P ~ f^alpha; paper: alpha close to -2).
+
+    Weighted least squares on the log-binned spectrum (`log_binned_spectrum`), weights
+    1/err^2. Error: the fit's standard error sqrt[(A^T W A)^-1]_slope, multiplied by
+    sqrt(chi^2/dof) when that exceeds 1, so curvature (a spectrum that is not a single
+    power law over the range) widens the error instead of hiding behind small bin errors.
+
+    Discrete-time caveat: a random walk on a lattice of spacing dt has P ~ 1/sin^2(pi f dt),
+    which flattens near Nyquist; fit below ~0.1/dt to measure the continuum slope.
+    Returns (slope, slope_error).
+    """
+    x, y, err, _ = log_binned_spectrum(f, P, fmin=fmin, fmax=fmax, n_bins=n_bins, P_err=P_err)
+    if x.size < 3:
+        raise ValueError("need at least 3 non-empty bins for a slope with an error")
+    wgt = 1.0 / err**2
+    A = np.column_stack([np.ones_like(x), x])
+    cov = np.linalg.inv(A.T @ (A * wgt[:, None]))
+    c, slope = cov @ (A.T @ (wgt * y))
+    chi2 = float(np.sum(wgt * (y - c - slope * x) ** 2))
+    scale = max(1.0, chi2 / (x.size - 2))
+    return float(slope), float(np.sqrt(cov[1, 1] * scale))
+
+
+def shuffled_increment_null(log_E, rng):
+    """Surrogate log E: the same per-collision increments diff(log_E), in random order, summed.
+
+    It keeps the start, the end (hence eps) and the distribution of single-collision losses,
+    and destroys their time order; its scaled energy is a random walk bridge, so a 1/f^2
+    spectrum of E~ is only physics if it differs from this null (MODEL.md).
+    """
+    log_E = np.asarray(log_E, dtype=float)
+    steps = rng.permutation(np.diff(log_E))
+    return log_E[0] + np.concatenate(([0.0], np.cumsum(steps)))
+
+
+def sample_series(series, every: int, length: int, n_segments: int, start: int = 0):
+    """Cut `n_segments` consecutive segments of `length` points, sampled every `every` entries.
+
+    The paper's Fig. 4: every=10 collisions, length=1024 points (40 x 256 collisions),
+    10 samples. Returns an array [n_segments, length] for `power_spectrum`.
+    """
+    s = np.asarray(series)[start::every]
+    need = length * n_segments
+    if s.size < need:
+        raise ValueError(
+            f"series gives {s.size} points at every={every} from start={start}, need {need}"
+        )
+    return s[:need].reshape(n_segments, length)

@@ -1,0 +1,145 @@
+"""The `edmd` console command: `edmd simulate ...` and `edmd info run.h5`."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import os
+import sys
+
+from .model import RunSpec, SpecError
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """argparse prints usage plus an error; a bad value here gets one line and exit 2."""
+
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _option(field: dataclasses.Field) -> str:
+    return "--" + field.name.replace("_", "-")
+
+
+HELP = {
+    "geometry": "tight | literal (the paper's lattice, two readings of its box height; "
+                "MODEL.md) | random (n_disks at area_fraction, square box)",
+    "lx": "disks per lattice row (paper: l_x)",
+    "ly": "lattice rows (paper: l_y)",
+    "phi": "expansion rate of the lattice box (tight: > 1)",
+    "n_disks": "number of disks for --geometry random",
+    "area_fraction": "area fraction for --geometry random, in (0, 0.5]",
+    "boundary": "walls (elastic, the paper's box) | periodic",
+    "seed": "seed of the initial velocities (and random positions)",
+    "tangential_restitution": "e, tangential restitution in [0, 1] (paper: 0.5)",
+    "normal_restitution": "r, normal restitution in (0, 1] (paper: 1)",
+    "collisions": "run length in steps n_col",
+    "count_walls": "count wall hits as time steps too (default: disk-disk collisions only)",
+    "log_energy_stride": "record log E every this many steps (0: off)",
+    "snapshot_every": "record positions and velocities every this many steps (0: off)",
+    "snapshot_start": "first snapshot step",
+    "trace_every": "record velocities of --trace-disks every this many steps (0: off)",
+    "trace_start": "first trace step",
+    "trace_disks": "indices of the disks to trace",
+    "record_pressure": "record the collision virial and wall impulses",
+    "record_pairs": "record the pair (i, j) of every disk-disk collision",
+    "segment_collisions": "steps between velocity renormalisations (0: automatic)",
+    "renormalise_log_drop": "renormalise early once log E fell by this much",
+}
+
+
+ALIASES = {"tangential_restitution": ("--e",), "normal_restitution": ("--r",)}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = OneLineParser(prog="edmd", description=__doc__)
+    sub = parser.add_subparsers(dest="command", required=True)
+    sim = sub.add_parser("simulate", help="run one simulation, write one HDF5 file",
+                         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    sim.error = lambda message: sim.exit(2, f"edmd simulate: error: {message}\n")
+    defaults = RunSpec()
+    for f in dataclasses.fields(RunSpec):
+        default = getattr(defaults, f.name)
+        kwargs = {"default": default, "help": HELP.get(f.name, f.name)}
+        if isinstance(default, bool):
+            kwargs["action"] = argparse.BooleanOptionalAction
+        elif isinstance(default, list):
+            kwargs.update(type=int, nargs="*")
+        else:
+            kwargs["type"] = type(default)
+        sim.add_argument(_option(f), *ALIASES.get(f.name, ()), dest=f.name, **kwargs)
+    sim.add_argument("--out", required=True, help="output HDF5 file")
+    sim.add_argument("--quiet", action="store_true", help="no progress output")
+    info = sub.add_parser("info", help="summarise a run file")
+    info.add_argument("path")
+    return parser
+
+
+def _cli_message(err: SpecError) -> str:
+    # Name the option as the user typed it: 'phi = 0.9: ...' -> '--phi = 0.9: ...'.
+    text = str(err)
+    for f in dataclasses.fields(RunSpec):
+        if text.startswith(f.name + " ") or text.startswith(f.name + ":"):
+            return _option(f) + text[len(f.name):]
+    return text
+
+
+def cmd_simulate(args) -> int:
+    values = {f.name: getattr(args, f.name) for f in dataclasses.fields(RunSpec)}
+    try:
+        spec = RunSpec.from_dict(values)
+    except SpecError as err:
+        print(f"edmd simulate: error: {_cli_message(err)}", file=sys.stderr)
+        return 2
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    from .engine import SimulationError
+    from .runner import simulate
+
+    try:
+        run = simulate(spec, out=args.out, progress=not args.quiet)
+    except (SpecError, SimulationError) as err:
+        print(f"edmd simulate: error: {_cli_message(err)}", file=sys.stderr)
+        return 1
+    c = run.counters
+    print(f"wrote {args.out}: {c['disk_collisions']} disk-disk collisions, "
+          f"{c['wall_hits']} wall hits, {run.attrs['collisions_per_second']:,.0f} collisions/s")
+    return 0
+
+
+def cmd_info(args) -> int:
+    from .io import RunFileError, read_run
+
+    try:
+        run = read_run(args.path)
+    except RunFileError as err:
+        print(f"edmd info: error: {err}", file=sys.stderr)
+        return 1
+    s, a = run.spec, run.attrs
+    lines = [f"{args.path}",
+             f"  geometry {s.geometry}, boundary {s.boundary}, phi {s.phi}, N {run.n_disks}, "
+             f"area fraction {a['area_fraction']:.4f}, box {run.box_width:.4g} x {run.box_height:.4g}",
+             f"  e {s.tangential_restitution}, r {s.normal_restitution}, seed {s.seed}, "
+             f"steps {s.collisions} ({'disk-disk + wall' if s.count_walls else 'disk-disk'})",
+             "  counters " + json.dumps(run.counters),
+             f"  wall time {a['wall_time_s']:.3f} s, {a['collisions_per_second']:,.0f} collisions/s, "
+             f"edmd {a['edmd_version']}, commit {a.get('git_commit', 'unknown')}"]
+    if run.log_E is not None:
+        n = (len(run.log_E) - 1) * run.energy_stride
+        eps = -(run.log_E[-1] - run.log_E[0]) / n if n else float("nan")
+        lines.append(f"  log E {run.log_E[0]:.6g} -> {run.log_E[-1]:.6g}, eps = {eps:.6g} per step")
+    for name in ("snapshots", "traces"):
+        block = getattr(run, name)
+        if block is not None:
+            lines.append(f"  {name}: {len(block.n_col)} at steps {block.n_col[0]}..{block.n_col[-1]}")
+    print("\n".join(lines))
+    return 0
+
+
+def main(argv=None) -> int:
+    args = build_parser().parse_args(argv)
+    return {"simulate": cmd_simulate, "info": cmd_info}[args.command](args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

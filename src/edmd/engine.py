@@ -1,0 +1,182 @@
+"""A simulation owns its state arrays and drives the compiled event loop segment by segment.
+
+Between segments (never per event) Python renormalises velocities, reports progress and may
+write a checkpoint. Segment boundaries depend only on the run description and the
+trajectory, so a run resumed from a checkpoint taken at a boundary is bit-identical.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from . import kernels as K
+from .model import RunSpec, SpecError
+
+
+class SimulationError(RuntimeError):
+    """The dynamics cannot go on (jammed, collapsing, or nothing ever happens)."""
+
+
+class Simulation:
+    def __init__(self, spec: RunSpec, positions, velocities, width: float, height: float):
+        self.spec = spec
+        n = positions.shape[0]
+        self.n = n
+        self.width, self.height = float(width), float(height)
+        periodic = spec.boundary == "periodic"
+        # Cells at least one diameter (with a hair of slack against round-off at contact).
+        ncx = max(1, int(width / (2.0 * (1 + 1e-9))))
+        ncy = max(1, int(height / (2.0 * (1 + 1e-9))))
+        if periodic and (ncx < 3 or ncy < 3):
+            raise SpecError("boundary = 'periodic' needs a box at least 6 disk radii wide "
+                            f"and high (got {width:.4g} x {height:.4g})")
+        self.box = np.array([width, height, width / ncx, height / ncy,
+                             spec.tangential_restitution, spec.normal_restitution])
+        self.grid = np.array([ncx, ncy, int(periodic), int(spec.count_walls)], np.int64)
+        self.pos = np.array(positions, np.float64, copy=True)
+        self.vel = np.array(velocities, np.float64, copy=True)
+        self.tloc = np.zeros(n)
+        self.counts = np.zeros(n, np.int64)
+        self.image = np.zeros((n, 2), np.int64)
+        self.cell_of = np.zeros(n, np.int64)
+        self.head = np.full(ncx * ncy, -1, np.int64)
+        self.nxt = np.full(n, -1, np.int64)
+        self.prv = np.full(n, -1, np.int64)
+        self.ev_time = np.full(n + 1, np.inf)  # slot n: the sentinel for padding leaves
+        self.ev_kind = np.zeros(n, np.int64)
+        self.ev_partner = np.zeros(n, np.int64)
+        self.ev_pcount = np.zeros(n, np.int64)
+        self.leaf_base = 1 << max(1, (n - 1).bit_length())
+        self.tree = np.zeros(2 * self.leaf_base, np.int64)
+        self.clock = np.zeros(K.CLOCK_SIZE)
+        self.tally = np.zeros(K.TALLY_SIZE, np.int64)
+        # Target energy after renormalisation: mean |v|^2 = 1 per disk.
+        self.target_energy = 0.5 * n
+        self.wall_time = 0.0
+        self.queue_ready = False
+        self.segment_end = 0
+        self._allocate_observers()
+
+    # ----------------------------------------------------------------- observers
+    def _allocate_observers(self):
+        s, n = self.spec, self.n
+        total = s.collisions
+        stride = s.log_energy_stride
+        self.log_e = np.full(total // stride + 1 if stride else 0, np.nan)
+        n_snap = (total - s.snapshot_start) // s.snapshot_every + 1 if s.snapshot_every else 0
+        self.snap_n = (s.snapshot_start + s.snapshot_every * np.arange(n_snap)).astype(np.int64)
+        self.snap_pos = np.zeros((n_snap, n, 2))
+        self.snap_vel = np.zeros((n_snap, n, 2))
+        self.snap_unit = np.zeros(n_snap)
+        self.snap_log_e = np.zeros(n_snap)
+        n_tr = (total - s.trace_start) // s.trace_every + 1 if s.trace_every else 0
+        self.trace_n = (s.trace_start + s.trace_every * np.arange(n_tr)).astype(np.int64)
+        self.trace_disks = np.array(s.trace_disks if n_tr else [], np.int64)
+        self.trace_vel = np.zeros((n_tr, len(self.trace_disks), 2))
+        self.trace_unit = np.zeros(n_tr)
+        self.pairs = np.zeros((total if s.record_pairs else 0, 2), np.int64)
+        self.obs = np.array([stride, s.snapshot_every, s.snapshot_start,
+                             s.trace_every, s.trace_start], np.int64)
+
+    def _observe_now(self):
+        K.observe(self.tally[K.T_STEP], self.clock[K.C_TIME], self.pos, self.vel, self.tloc,
+                  self.image, self.box, self.clock, self.obs, self.log_e, self.snap_pos,
+                  self.snap_vel, self.snap_unit, self.snap_log_e, self.trace_disks,
+                  self.trace_vel, self.trace_unit)
+
+    # ----------------------------------------------------------------- driving
+    def start(self):
+        """Build the cell grid, normalise and record step 0."""
+        if not np.any(self.vel):
+            raise SimulationError("all velocities are zero: nothing would ever happen")
+        K.grid_build(self.pos, self.box, self.grid, self.cell_of, self.head, self.nxt, self.prv)
+        K.renormalise(self.pos, self.vel, self.tloc, self.clock, self.target_energy)
+        self._observe_now()
+
+    def renormalise(self):
+        K.renormalise(self.pos, self.vel, self.tloc, self.clock, self.target_energy)
+        self.tally[K.T_RENORM] += 1
+        self.queue_ready = False
+
+    def _rebuild_queue(self):
+        K.predict_all(self.pos, self.vel, self.tloc, self.counts, self.cell_of, self.head,
+                      self.nxt, self.box, self.grid, self.ev_time, self.ev_kind,
+                      self.ev_partner, self.ev_pcount, self.tree, self.leaf_base, 0.0)
+
+    @property
+    def step(self) -> int:
+        return int(self.tally[K.T_STEP])
+
+    def run_to(self, n_stop: int):
+        """Advance to step n_stop. Stopping inside a segment changes nothing (the kernel
+        resumes where it left off); velocities are renormalised and the queue rebuilt only
+        at segment ends, which depend on the description and the trajectory alone."""
+        while self.step < n_stop:
+            if not self.queue_ready:
+                self._rebuild_queue()
+                drop = self.spec.renormalise_log_drop
+                self.clock[K.C_LOG_STOP_ENERGY] = self.clock[K.C_ENERGY] * math.exp(-drop)
+                seg = self.spec.segment_length
+                self.segment_end = (self.step // seg + 1) * seg
+                self.queue_ready = True
+            t0 = time.perf_counter()
+            status = K.run_segment(
+                min(n_stop, self.segment_end), self.pos, self.vel, self.tloc, self.counts,
+                self.image, self.cell_of, self.head, self.nxt, self.prv, self.ev_time,
+                self.ev_kind, self.ev_partner, self.ev_pcount, self.tree, self.leaf_base,
+                self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
+                self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,
+                self.trace_disks, self.trace_vel, self.trace_unit, self.pairs)
+            self.wall_time += time.perf_counter() - t0
+            if status == K.LOG_DROP or self.step >= self.segment_end:
+                self.renormalise()
+            elif status != K.DONE:
+                self._fail(status)
+
+    def _fail(self, status):
+        i, j = int(self.tally[K.T_LAST_I]), int(self.tally[K.T_LAST_J])
+        where = f"after {self.step} steps, last event: disk {i} with " + (
+            f"disk {j}" if j >= 0 else f"wall {('left', 'right', 'bottom', 'top')[-1 - j]}")
+        if status == K.STALLED:
+            raise SimulationError(
+                "stalled: time stopped advancing over many consecutive events (a jammed "
+                "packing, e.g. phi = 1 with the tight geometry, or inelastic collapse with "
+                f"normal_restitution < 1); {where}")
+        if status == K.NO_EVENTS:
+            raise SimulationError(f"no further event is possible: every disk is at rest or "
+                                  f"moves into nothing; {where}")
+        raise SimulationError(
+            "no disk-disk collision in over a million events: a single disk, disks that can "
+            "never meet, or a dilute dissipative gas whose velocities aligned into streams "
+            f"(set count_walls to count wall hits as time); {where}")
+
+    # ----------------------------------------------------------------- results
+    def counters(self) -> dict:
+        t = self.tally
+        return {"disk_collisions": int(t[K.T_DISK]), "wall_hits": int(t[K.T_WALL]),
+                "cell_crossings": int(t[K.T_CELL]), "renormalisations": int(t[K.T_RENORM]),
+                "events": int(t[K.T_EVENTS]), "stale_predictions": int(t[K.T_STALE])}
+
+    def pressure(self) -> dict:
+        c = self.clock
+        elapsed = c[K.C_ELAPSED] + c[K.C_TIME]
+        return {"collision_virial": float(c[K.C_VIRIAL]),
+                "wall_impulse": c[K.C_WALL_IMPULSE:K.C_WALL_IMPULSE + 4].copy(),
+                "elapsed_time": float(elapsed),
+                "log_velocity_unit": float(c[K.C_LOG_UNIT]),
+                "log_elapsed_time": float(math.log(elapsed) - c[K.C_LOG_UNIT]) if elapsed > 0
+                else -math.inf}
+
+    def positions_now(self) -> np.ndarray:
+        """Unwrapped positions at the current time (state unchanged)."""
+        lag = (self.clock[K.C_TIME] - self.tloc)[:, None]
+        return self.pos + self.vel * lag + self.image * np.array([self.width, self.height])
+
+    def physical_velocities(self) -> np.ndarray:
+        return self.vel * math.exp(self.clock[K.C_LOG_UNIT])
+
+    def log_energy(self) -> float:
+        return math.log(self.clock[K.C_ENERGY]) + 2 * self.clock[K.C_LOG_UNIT]

@@ -1,0 +1,97 @@
+"""Boxes and initial states: the one place that knows the paper's lattice and its two readings.
+
+MODEL.md, "Box and initial state": width (2 l_x + 1) a phi; the printed height
+2 sqrt(3) (l_y - 1) a phi ("literal") is not a tight packing at phi = 1, so the tight
+reading (2 + sqrt(3) (l_y - 1)) a phi ("tight") is offered beside it. Radius a = 1.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .model import RunSpec, SpecError
+
+SQRT3 = math.sqrt(3.0)
+
+
+def box_size(spec: RunSpec) -> tuple[float, float]:
+    """(width, height) of the box for a run description."""
+    if spec.geometry == "random":
+        side = math.sqrt(spec.n_disks * math.pi / spec.area_fraction)
+        return side, side
+    if spec.boundary == "periodic":
+        # The tight lattice tiles the plane: period 2 l_x phi by sqrt(3) l_y phi.
+        return 2 * spec.lx * spec.phi, SQRT3 * spec.ly * spec.phi
+    width = (2 * spec.lx + 1) * spec.phi
+    if spec.geometry == "tight":
+        return width, (2 + SQRT3 * (spec.ly - 1)) * spec.phi
+    return width, 2 * SQRT3 * (spec.ly - 1) * spec.phi
+
+
+def lattice_positions(lx: int, ly: int, phi: float, geometry: str, height: float) -> np.ndarray:
+    """Triangular lattice stretched by phi: disk i of row j at x = phi (1 + 2i + s_j)."""
+    i = np.arange(lx)
+    rows = []
+    for j in range(ly):
+        x = phi * (1 + 2 * i + (j % 2))
+        if geometry == "tight":
+            y = phi * (1 + SQRT3 * j)
+        else:
+            # The printed height would put the first and last rows on the walls: spread
+            # the rows evenly instead (MODEL.md).
+            y = (j + 0.5) * height / ly
+        rows.append(np.column_stack([x, np.full(lx, y)]))
+    return np.concatenate(rows).astype(np.float64)
+
+
+def random_positions(n: int, width: float, height: float, rng, walls: bool,
+                     max_attempts: int = 2000) -> np.ndarray:
+    """Random sequential addition of non-overlapping disks (up to about area fraction 0.5)."""
+    from .kernels_setup import random_sequential_addition
+
+    lo = 1.0 if walls else 0.0
+    positions = np.zeros((n, 2))
+    uniforms = rng.random((n * max_attempts // 4 + 1024, 2))
+    placed = random_sequential_addition(positions, width, height, lo, walls, uniforms)
+    if placed < n:
+        raise SpecError(f"area_fraction: could place only {placed} of {n} disks at random "
+                        "without overlap; lower area_fraction (<= 0.45 is safe)")
+    return positions
+
+
+def initial_state(spec: RunSpec) -> tuple[np.ndarray, np.ndarray, float, float]:
+    """Positions, velocities (uniform in [-0.5, 0.5] from the seed), box width and height."""
+    width, height = box_size(spec)
+    rng = np.random.default_rng(spec.seed)
+    if spec.geometry == "random":
+        positions = random_positions(spec.n_disks, width, height, rng,
+                                     walls=spec.boundary == "walls")
+    else:
+        positions = lattice_positions(spec.lx, spec.ly, spec.phi, spec.geometry, height)
+        if spec.boundary == "periodic":
+            positions[:, 0] %= width
+    velocities = rng.uniform(-0.5, 0.5, size=positions.shape)
+    if spec.boundary == "periodic":
+        # Total momentum is conserved in a periodic box: start at rest so T is peculiar.
+        velocities -= velocities.mean(axis=0)
+    return positions, velocities, width, height
+
+
+def area_fraction(n: int, width: float, height: float) -> float:
+    return n * math.pi / (width * height)
+
+
+def check_no_overlap(positions: np.ndarray, width: float, height: float, periodic: bool,
+                     tolerance: float = 1e-9) -> None:
+    """Raise a SpecError naming the first overlapping pair (or a disk outside the box)."""
+    from .kernels_setup import first_overlap
+
+    i, j = first_overlap(positions, width, height, periodic, 2.0 * (1.0 - tolerance))
+    if i >= 0 and j >= 0:
+        d = np.hypot(*(positions[i] - positions[j]))
+        raise SpecError(f"initial state: disks {i} and {j} overlap (distance {d:.6g} < 2)")
+    if i >= 0:
+        raise SpecError(f"initial state: disk {i} at {tuple(positions[i])} is not inside the box "
+                        f"[1, {width - 1:g}] x [1, {height - 1:g}]")

@@ -1,0 +1,96 @@
+"""One run, end to end: description -> initial state -> simulation -> Run (and its file)."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+
+from . import geometry
+from .engine import Simulation
+from .io import Run, Snapshots, Traces, git_commit, write_run
+from .model import RunSpec
+
+
+class Progress:
+    """Progress on a terminal (one rewritten line) or as periodic log lines otherwise."""
+
+    def __init__(self, total: int, label: str = "", stream=None, every_s: float = 2.0):
+        self.total, self.label = total, label
+        self.stream = stream or sys.stderr
+        self.tty = getattr(self.stream, "isatty", lambda: False)()
+        self.every_s = every_s if not self.tty else 0.25
+        self.t0 = time.perf_counter()
+        self.last = self.t0  # short runs print nothing
+        self.printed = False
+
+    def __call__(self, done: int, final: bool = False):
+        now = time.perf_counter()
+        if now - self.last < self.every_s and not (final and self.printed):
+            return
+        self.last, self.printed = now, True
+        elapsed = now - self.t0
+        rate = done / elapsed if elapsed > 0 else 0.0
+        left = (self.total - done) / rate if rate > 0 else math.inf
+        line = (f"{self.label}{done}/{self.total} collisions ({100 * done / self.total:.0f}%), "
+                f"{rate:,.0f}/s, {left:.0f} s left")
+        if self.tty:
+            self.stream.write("\r" + line + ("\n" if final else ""))
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+def simulate(spec: RunSpec, out=None, progress=None, initial=None) -> Run:
+    """Run the simulation described by `spec` (validated here) and return its `Run`.
+
+    `initial` = (positions, velocities, width, height) replaces the geometry's start.
+    `progress` is a callable(done, final=False) or True for the default reporter.
+    """
+    spec.validate()
+    if initial is None:
+        positions, velocities, width, height = geometry.initial_state(spec)
+    else:
+        positions, velocities, width, height = initial
+        positions = np.asarray(positions, np.float64)
+        velocities = np.asarray(velocities, np.float64)
+    geometry.check_no_overlap(positions, width, height, spec.boundary == "periodic")
+    sim = Simulation(spec, positions, velocities, width, height)
+    sim.start()
+    if progress is True:
+        progress = Progress(spec.collisions)
+    # Progress stops do not perturb the run (see Simulation.run_to).
+    chunk = max(1000, spec.collisions // 100)
+    while sim.step < spec.collisions:
+        sim.run_to(min(spec.collisions, (sim.step // chunk + 1) * chunk))
+        if progress:
+            progress(sim.step, final=sim.step >= spec.collisions)
+    run = collect(sim, positions, velocities, width, height)
+    if out is not None:
+        write_run(out, run)
+    return run
+
+
+def collect(sim: Simulation, positions, velocities, width, height) -> Run:
+    spec = sim.spec
+    rate = sim.counters()["disk_collisions"] / sim.wall_time if sim.wall_time > 0 else 0.0
+    run = Run(spec=spec, attrs={"wall_time_s": sim.wall_time, "collisions_per_second": rate,
+                                "git_commit": git_commit(), "complete": True},
+              box_width=width, box_height=height, initial_positions=positions,
+              initial_velocities=velocities, counters=sim.counters(),
+              final_positions=sim.positions_now(), final_velocities=sim.vel.copy())
+    run.attrs["final_log_velocity_unit"] = float(sim.clock[3])
+    if spec.log_energy_stride:
+        run.log_E, run.energy_stride = sim.log_e, spec.log_energy_stride
+    if spec.snapshot_every:
+        run.snapshots = Snapshots(sim.snap_n, sim.snap_pos, sim.snap_vel, sim.snap_unit,
+                                  sim.snap_log_e)
+    if spec.trace_every:
+        run.traces = Traces(sim.trace_n, sim.trace_disks, sim.trace_vel, sim.trace_unit)
+    if spec.record_pairs:
+        run.pairs = sim.pairs
+    if spec.record_pressure:
+        run.pressure = sim.pressure()
+    return run

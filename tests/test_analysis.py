@@ -1,0 +1,406 @@
+"""Tests of edmd.analysis: each asserts a law or a known number, with fixed seeds."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+try:
+    import edmd  # noqa: F401
+except ImportError:  # running from a checkout without an installed package
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+
+from edmd.analysis import billiard, dissipation, displacement, lorentzian, pdf, scaled, spectra
+
+
+def ar1(rng, tau, n, n_series):
+    """AR(1) series x_k = rho x_(k-1) + noise, rho = exp(-1/tau): C(k) = rho^k exactly."""
+    from scipy.signal import lfilter
+
+    rho = np.exp(-1.0 / tau)
+    noise = rng.standard_normal((n_series, n + 1000))
+    return lfilter([1.0], [1.0, -rho], noise, axis=1)[:, 1000:]  # drop the start-up transient
+
+
+# ---------------------------------------------------------------- package
+
+
+def test_package_import_does_not_load_scipy():
+    code = (
+        "import sys; import edmd.analysis, edmd.analysis.spectra, edmd.analysis.lorentzian, "
+        "edmd.analysis.pdf, edmd.analysis.displacement, edmd.analysis.billiard, "
+        "edmd.analysis.dissipation, edmd.analysis.scaled; "
+        "print(any(m.startswith('scipy') for m in sys.modules))"
+    )
+    src = str(Path(__file__).resolve().parents[1] / "src")
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env={"PYTHONPATH": src}
+    )
+    assert out.stdout.strip() == "False", out.stderr
+
+
+# ---------------------------------------------------------------- dissipation
+
+
+def close(a, b):
+    return abs(a - b) <= 1e-12 * max(1.0, abs(b))
+
+
+def test_dissipation_rate_telescopes_the_papers_sum():
+    rng = np.random.default_rng(1)
+    log_E = np.cumsum(-0.0015 + 0.01 * rng.standard_normal(5001))
+    per_step = -np.mean(np.diff(log_E))  # the paper's -(1/n_tot) sum log E(n+1)/E(n)
+    assert close(dissipation.dissipation_rate(log_E), per_step)
+    assert close(
+        dissipation.dissipation_rate(log_E, 1000, 3000), -np.mean(np.diff(log_E[1000:3001]))
+    )
+    # Entries every 4 steps: the rate is per step.
+    from_strided = dissipation.dissipation_rate(log_E[::4], stride=4)
+    assert close(from_strided, -(log_E[5000] - log_E[0]) / 5000)
+
+
+def test_windowed_rates_follow_a_change_of_eps():
+    n = np.arange(2001)
+    log_E = np.where(n <= 1000, -0.002 * n, -2.0 - 0.001 * (n - 1000))
+    centres, eps = dissipation.windowed_dissipation_rates(log_E, 250)
+    assert np.allclose(centres, [125, 375, 625, 875, 1125, 1375, 1625, 1875])
+    assert np.allclose(eps, [0.002] * 4 + [0.001] * 4)
+
+
+def test_ensemble_rate_mean_and_standard_error():
+    mean, se = dissipation.ensemble_dissipation_rate([1.0, 2.0, 3.0, 4.0])
+    assert mean == 2.5
+    assert np.isclose(se, np.std([1, 2, 3, 4], ddof=1) / 2.0)
+    assert np.isnan(dissipation.ensemble_dissipation_rate([1.0])[1])
+
+
+def test_exponential_fit_quality():
+    n = np.arange(4000)
+    exact = dissipation.exponential_fit_quality(np.log(3.0) - 1.4648e-3 * n)
+    assert np.isclose(exact["eps_fit"], 1.4648e-3) and np.isclose(exact["intercept"], np.log(3.0))
+    assert np.isclose(exact["r_squared"], 1.0) and exact["rms_residual"] < 1e-10
+    rng = np.random.default_rng(2)
+    noisy = dissipation.exponential_fit_quality(-1e-3 * n + 0.05 * rng.standard_normal(n.size), 100)
+    assert noisy["n_points"] == 3900
+    assert abs(noisy["rms_residual"] - 0.05) < 0.003  # residual = the added scatter
+    assert abs(noisy["eps_fit"] - 1e-3) < 1e-5
+
+
+# ---------------------------------------------------------------- scaled state
+
+
+def test_scaled_energy_removes_the_mean_decay_without_overflow():
+    eps = 1.4648e-3
+    n = np.arange(0, 2_000_000, 100)
+    log_E = 2.0 - eps * n  # E itself underflows a double after ~5e5 collisions
+    assert np.allclose(scaled.scaled_log_energy(log_E, eps, stride=100), 2.0)
+    assert np.allclose(scaled.scaled_log_energy(log_E[10:], eps, n0=1000, stride=100), 2.0)
+    e_mean = scaled.scaled_energy(log_E + 0.1 * np.sin(n / 1e5), eps, stride=100)
+    assert np.all(np.isfinite(e_mean)) and np.isclose(e_mean.mean(), 1.0)
+    e_init = scaled.scaled_energy(log_E, eps, stride=100, normalise="initial")
+    assert np.allclose(e_init, 1.0)
+
+
+def test_scaled_velocities_give_the_scaled_energy():
+    # E~ = sum v~^2 / 2 must equal exp(log E + eps n): checks the exponent eps n / 2.
+    rng = np.random.default_rng(3)
+    S, N, eps = 5, 256, 1.5e-3
+    v = rng.uniform(-0.5, 0.5, (S, N, 2))
+    log_unit = rng.uniform(-300.0, -1.0, S)
+    n_col = np.arange(S) * 256 + 40_000
+    log_E = np.log(0.5 * np.sum(v**2, axis=(1, 2))) + 2.0 * log_unit
+    vt = scaled.scaled_velocities(v, log_unit, n_col, eps)
+    assert vt.shape == v.shape
+    assert np.allclose(np.log(0.5 * np.sum(vt**2, axis=(1, 2))), log_E + eps * n_col)
+    with pytest.raises(ValueError):
+        scaled.scaled_velocities(v, log_unit[:3], n_col, eps)
+
+
+# ---------------------------------------------------------------- spectra
+
+
+@pytest.mark.parametrize("length", [1024, 1023])
+@pytest.mark.parametrize("window", ["hann", None])
+def test_power_spectrum_normalisation(length, window):
+    from scipy.signal import periodogram
+
+    rng = np.random.default_rng(4)
+    x = 1.7 * rng.standard_normal((200, length))
+    f, P, err = spectra.power_spectrum(x, dt=0.5, window=window)
+    # One segment equals scipy's density periodogram; white noise integrates to its variance.
+    f_ref, p_ref = periodogram(
+        x[0], fs=2.0, window="hann" if window else "boxcar", detrend="constant"
+    )
+    assert np.allclose(f, f_ref) and np.allclose(
+        spectra.power_spectrum(x[:1], 0.5, window)[1], p_ref
+    )
+    assert abs(np.sum(P) * (f[1] - f[0]) / 1.7**2 - 1.0) < 0.01
+    assert np.all(err[1:] > 0)
+
+
+def test_random_walk_slope_is_minus_two():
+    rng = np.random.default_rng(5)
+    walk = np.cumsum(rng.standard_normal((64, 1024)), axis=1)
+    f, P, err = spectra.power_spectrum(walk)
+    slope, slope_err = spectra.loglog_slope(f, P, fmax=0.1, P_err=err)
+    assert abs(slope + 2.0) < 0.1 and slope_err < 0.05
+    slope_pooled, _ = spectra.loglog_slope(f, P, fmax=0.1)  # errors from the scatter instead
+    assert abs(slope_pooled + 2.0) < 0.1
+
+
+def test_white_noise_slope_is_zero():
+    rng = np.random.default_rng(6)
+    f, P, err = spectra.power_spectrum(rng.standard_normal((64, 1024)))
+    slope, slope_err = spectra.loglog_slope(f, P, P_err=err)
+    assert abs(slope) < 0.1 and abs(slope) < 4 * slope_err + 0.02
+
+
+def test_shuffled_increment_null_is_a_random_walk_with_the_same_losses():
+    # A log E whose losses oscillate smoothly: its own spectrum is not 1/f^2, the null's is.
+    rng = np.random.default_rng(7)
+    n = np.arange(10 * 1024 * 10)
+    steps = -1.5e-3 + 0.02 * np.sin(2 * np.pi * n / 37.0) + 0.02 * rng.standard_normal(n.size)
+    log_E = np.concatenate(([0.0], np.cumsum(steps)))
+    null = spectra.shuffled_increment_null(log_E, rng)
+    assert np.isclose(null[0], log_E[0]) and np.isclose(null[-1], log_E[-1])
+    assert np.allclose(np.sort(np.diff(null)), np.sort(np.diff(log_E)))
+    eps = dissipation.dissipation_rate(null)
+    segments = spectra.sample_series(scaled.scaled_log_energy(null, eps), 10, 1024, 10)
+    f, P, err = spectra.power_spectrum(segments, dt=10.0)
+    slope, _ = spectra.loglog_slope(f, P, fmax=0.01, P_err=err)
+    assert abs(slope + 2.0) < 0.15
+
+
+def test_sample_series_follows_the_papers_protocol():
+    series = np.arange(40 * 256 * 10 + 5)
+    seg = spectra.sample_series(series, every=10, length=1024, n_segments=10)
+    assert seg.shape == (10, 1024)
+    assert seg[3, 7] == (3 * 1024 + 7) * 10
+    with pytest.raises(ValueError):
+        spectra.sample_series(series, every=10, length=1024, n_segments=11)
+
+
+# ---------------------------------------------------------------- PDFs
+
+
+def test_velocity_pdf_is_a_normalised_density_with_poisson_errors():
+    rng = np.random.default_rng(8)
+    x = rng.standard_normal(100_000)
+    edges = np.linspace(-6, 6, 61)
+    c, dens, err = pdf.velocity_pdf(x, bins=edges)
+    assert np.isclose(np.sum(dens * np.diff(edges)), 1.0)
+    ok = dens > 0
+    chi2 = np.sum(((dens - pdf.gaussian_density(c, 0.0, 1.0))[ok] / err[ok]) ** 2) / ok.sum()
+    assert chi2 < 1.5  # bin width effects are well below the counting error here
+
+
+@pytest.mark.parametrize(
+    "name, value",
+    [("laplace", 3.0), ("normal", 0.0), ("uniform", -1.2)],
+)
+def test_excess_kurtosis_known_values(name, value):
+    rng = np.random.default_rng(9)
+    x = getattr(rng, name)(size=200_000)
+    g2, se = pdf.excess_kurtosis(x)
+    assert abs(g2 - value) < 3 * se
+
+
+def test_kurtosis_error_formula():
+    rng = np.random.default_rng(10)
+    n = 100_000
+    _, se = pdf.excess_kurtosis(rng.standard_normal(n))
+    assert abs(se / np.sqrt(24.0 / n) - 1.0) < 0.05  # textbook Gaussian value
+    # The delta-method error predicts the spread of g2 over repeated Laplace samples, and
+    # both equal the asymptotic Laplace value sqrt(var / n), var = (8! - 24^2)/2^4
+    # - 4 * 24 (6! - 24 * 2)/2^5 + 4 * 24^2 (24 - 2^2)/2^6 = 1188 (moments E x^k = k! b^k).
+    samples = rng.laplace(size=(300, 4000))
+    estimates = np.array([pdf.excess_kurtosis(s) for s in samples])
+    spread, rms_se = estimates[:, 0].std(ddof=1), np.sqrt(np.mean(estimates[:, 1] ** 2))
+    assert abs(spread / np.sqrt(1188.0 / 4000) - 1.0) < 0.15
+    assert abs(rms_se / spread - 1.0) < 0.15
+    g2, se_boot = pdf.excess_kurtosis(samples[0], method="bootstrap", rng=rng, n_boot=400)
+    assert abs(se_boot / estimates[0, 1] - 1.0) < 0.2
+
+
+def test_pooling_snapshots_of_different_energy_inflates_kurtosis():
+    rng = np.random.default_rng(11)
+    scales = np.exp(rng.uniform(-1.5, 1.5, 40))  # 40 snapshots, energies spread by e^3
+    v = rng.standard_normal((40, 256, 2)) * scales[:, None, None]
+    g_pooled, se_pooled = pdf.excess_kurtosis(v)
+    vn = pdf.per_snapshot_normalised(v)
+    g_norm, se_norm = pdf.excess_kurtosis(vn)
+    assert g_pooled > 10 * se_pooled  # a Gaussian in each snapshot, yet non-Gaussian pooled
+    assert abs(g_norm) < 3 * se_norm
+    assert np.allclose(np.mean(vn**2, axis=(1, 2)), 1.0)
+
+
+def test_gaussian_and_exponential_fits_known_likelihoods():
+    rng = np.random.default_rng(12)
+    n = 200_000
+    lap = pdf.compare_gaussian_exponential(rng.laplace(scale=0.3, size=n))
+    assert abs(lap["exponential"]["b"] / 0.3 - 1.0) < 0.01
+    # Per sample, for Laplace data: log L_exp - log L_gauss = 0.5 log(4 pi) - log 2 - 0.5.
+    expected = 0.5 * np.log(4 * np.pi) - np.log(2.0) - 0.5
+    assert abs(lap["delta_loglik_per_sample"] - expected) < 3 * lap["delta_loglik_per_sample_err"]
+    assert lap["preferred"] == "exponential"
+    gau = pdf.compare_gaussian_exponential(rng.normal(scale=2.0, size=n))
+    assert abs(gau["gaussian"]["sigma"] / 2.0 - 1.0) < 0.01
+    # Gaussian data: b = sigma sqrt(2/pi), difference 0.5 log(2 pi) + 0.5 - log(2 sqrt(2/pi)) - 1
+    expected = 0.5 * np.log(2 * np.pi) + 0.5 - np.log(2 * np.sqrt(2 / np.pi)) - 1.0
+    assert abs(gau["delta_loglik_per_sample"] - expected) < 3 * gau["delta_loglik_per_sample_err"]
+    assert gau["preferred"] == "gaussian"
+    free = pdf.fit_exponential(rng.laplace(loc=0.5, size=n), loc=None)
+    assert free["n_params"] == 2 and abs(free["mu"] - 0.5) < 0.01
+
+
+# ---------------------------------------------------------------- displacements
+
+W, H = 32.0, 28.0
+
+
+def lattice_in_cells(nx, ny, per_cell=4):
+    """Points on a regular sub-grid, symmetric in every cell: cell mean position = centre."""
+    xs = (np.arange(nx * per_cell) + 0.5) * W / (nx * per_cell)
+    ys = (np.arange(ny * per_cell) + 0.5) * H / (ny * per_cell)
+    X, Y = np.meshgrid(xs, ys)
+    return np.column_stack([X.ravel(), Y.ravel()])
+
+
+def rotation(p, centre=(W / 2, H / 2)):
+    rel = p - np.asarray(centre)
+    return np.column_stack([-rel[:, 1], rel[:, 0]])
+
+
+def test_vorticity_of_known_fields():
+    p = lattice_in_cells(8, 8)
+    assert np.allclose(displacement.coarse_grained_vorticity(p, rotation(p), W, H, 8), 2.0)
+    p = lattice_in_cells(8, 7)
+    shear = np.column_stack([p[:, 1], np.zeros(len(p))])  # u = (y, 0): omega = -1
+    assert np.allclose(displacement.coarse_grained_vorticity(p, shear, W, H, (8, 7)), -1.0)
+    translation = np.tile([0.3, -0.2], (len(p), 1))
+    assert np.allclose(displacement.coarse_grained_vorticity(p, translation, W, H, 8), 0.0)
+    p = lattice_in_cells(8, 8)
+    edges_nan = displacement.coarse_grained_vorticity(p, rotation(p), W, H, 8, boundary="nan")
+    assert np.isnan(edges_nan[0]).all() and np.allclose(edges_nan[1:-1, 1:-1], 2.0)
+
+
+def test_coarse_grained_field_wraps_periodic_positions():
+    rng = np.random.default_rng(13)
+    p = rng.uniform(0, 1, (300, 2)) * [W, H]
+    u = rng.standard_normal((300, 2))
+    shifted = p + np.array([W, -2 * H])  # unwrapped positions, other images
+    a = displacement.coarse_grained_field(p, u, W, H, 5, periodic=True)
+    b = displacement.coarse_grained_field(shifted, u, W, H, 5, periodic=True)
+    assert all(np.allclose(x, y, equal_nan=True) for x, y in zip(a, b))
+    assert a[4].sum() == 300
+    assert np.allclose(displacement.displacement_field(p, shifted), [W, -2 * H])
+
+
+def test_eddy_strength_separates_rotation_from_noise():
+    rng = np.random.default_rng(14)
+    p = rng.uniform(0, 1, (256, 2)) * [W, H]
+    eddy = displacement.eddy_strength(p, rotation(p), W, H, 6, rng)
+    assert eddy["z_score"] > 5 and eddy["ratio"] > 3 and eddy["p_value"] < 0.01
+    noise = displacement.eddy_strength(p, rng.standard_normal((256, 2)), W, H, 6, rng)
+    assert abs(noise["ratio"] - 1.0) < 3 * noise["ratio_err"]
+    assert noise["null"].shape == (200,)
+
+
+def test_displacement_correlation():
+    rng = np.random.default_rng(15)
+    p = rng.uniform(0, 1, (400, 2)) * [W, H]
+    r_bins = np.linspace(0, 36, 10)
+    r, c, err, counts = displacement.displacement_correlation(
+        p, rng.standard_normal((400, 2)), r_bins
+    )
+    ok = counts > 50
+    assert np.all(np.abs(c[ok]) < 4 * err[ok] + 0.02)  # independent: no correlation
+    r, c, err, counts = displacement.displacement_correlation(p, rotation(p), r_bins)
+    assert c[0] > 0.8  # neighbours move together
+    assert c[counts > 50][-1] < -0.5  # opposite sides of an eddy move against each other
+
+
+# ---------------------------------------------------------------- Lorentzian
+
+
+def test_lorentzian_fit_recovers_exact_parameters():
+    f = np.linspace(0, 0.5, 500)
+    P = lorentzian.lorentzian(f, 3.0, 12.0)
+    fit = lorentzian.fit_lorentzian(f, P)
+    assert np.isclose(fit["tau"], 12.0, rtol=1e-6) and np.isclose(fit["A"], 3.0, rtol=1e-6)
+
+
+def test_ar1_correlation_time_from_spectrum_and_autocorrelation():
+    rng = np.random.default_rng(16)
+    tau = 20.0
+    v = ar1(rng, tau, 2**16, 16).T  # time on axis 0, 16 realisations
+    f, P, _ = lorentzian.velocity_spectrum(v, segment_length=4096)
+    fit = lorentzian.fit_lorentzian(f, P, fmax=0.1)
+    assert abs(fit["tau"] / tau - 1.0) < 0.05
+    acf = lorentzian.autocorrelation_time(v, max_lag=200)
+    assert abs(acf["tau"] / tau - 1.0) < 0.05
+    assert abs(acf["tau"] - tau) < 4 * acf["tau_err"]
+    # Time units: the same samples taken every dt = 0.5 have tau = 10.
+    f2, P2, _ = lorentzian.velocity_spectrum(v, dt=0.5, segment_length=4096)
+    assert np.isclose(lorentzian.fit_lorentzian(f2, P2, fmax=0.2)["tau"], fit["tau"] / 2)
+    assert np.isclose(
+        lorentzian.autocorrelation_time(v, dt=0.5, max_lag=200)["tau"], acf["tau"] / 2
+    )
+
+
+# ---------------------------------------------------------------- billiard (Fig. 7)
+
+
+def test_cage_geometry():
+    phi = 1.1
+    c = billiard.cage(phi)
+    assert np.allclose(np.linalg.norm(c, axis=1), 2 * phi)
+    assert np.allclose(np.linalg.norm(c - np.roll(c, 1, axis=0), axis=1), 2 * phi)
+    # The corner at 30 degrees is where the exclusion circles of fixed disks 0 and 1 cross.
+    rho = billiard.corner_radius(phi)
+    corner = rho * np.array([np.cos(np.pi / 6), np.sin(np.pi / 6)])
+    assert np.allclose(np.linalg.norm(c[:2] - corner, axis=1), 2.0)
+    for bad in (1.0, 2.0, 0.9):
+        with pytest.raises(ValueError):
+            billiard.reachable_region(bad)
+
+
+def test_reachable_region_boundary_and_area():
+    phi = 1.1
+    poly = billiard.reachable_region(phi, n=600)
+    dist = np.linalg.norm(poly[:, None, :] - billiard.cage(phi)[None], axis=2)
+    assert np.all(dist >= 2.0 - 1e-12) and np.allclose(dist.min(axis=1), 2.0)
+    x, _, mask = billiard.reachable_mask(phi, n=400)
+    area_mask = mask.sum() * (x[1] - x[0]) ** 2
+    area_poly = billiard.polygon_area(poly)
+    assert abs(area_mask / area_poly - 1.0) < 0.01
+    assert abs(area_poly / billiard.reachable_area(phi) - 1.0) < 1e-4
+
+
+def segment_distances(points, centre):
+    p0, p1 = points[:-1], points[1:]
+    d = p1 - p0
+    t = np.clip(np.sum((centre - p0) * d, axis=1) / np.sum(d * d, axis=1), 0.0, 1.0)
+    return np.linalg.norm(p0 + t[:, None] * d - centre, axis=1)
+
+
+@pytest.mark.parametrize("phi", [1.1, 1.9])
+def test_billiard_trajectory_laws(phi):
+    n = 20_000 if phi == 1.1 else 500
+    traj = billiard.billiard_trajectory(phi, [0.0, 0.0], [np.cos(0.3), np.sin(0.3)], n)
+    for c in billiard.cage(phi):  # never inside an exclusion circle
+        assert segment_distances(traj.points, c).min() > 2.0 - 1e-9
+    speed = np.linalg.norm(traj.velocities, axis=1)
+    assert np.allclose(speed, 1.0, rtol=1e-9, atol=0)  # specular reflection conserves |v|
+    assert np.all(
+        np.linalg.norm(traj.points, axis=1) <= billiard.corner_radius(phi) + 1e-9
+    )  # caged
+    if phi == 1.1:  # Santalo: mean free path = pi A / perimeter for an ergodic billiard
+        assert abs(np.mean(np.diff(traj.times)) / billiard.mean_free_path(phi) - 1.0) < 0.02
+        assert set(np.unique(traj.obstacles)) == set(range(6))
+    with pytest.raises(ValueError):
+        billiard.billiard_trajectory(phi, [2 * phi - 1.0, 0.0], [1.0, 0.0], 5)

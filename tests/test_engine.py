@@ -1,0 +1,213 @@
+"""The engine against laws and known numbers (MODEL.md, "Checks with known answers")."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from edmd import geometry, simulate
+from edmd.model import RunSpec
+
+PAPER = dict(geometry="tight", phi=1.1, tangential_restitution=0.5)
+
+
+def min_pair_distance(positions, width=None, height=None):
+    boxsize = None if width is None else (width, height)
+    tree = cKDTree(positions % boxsize if boxsize else positions, boxsize=boxsize)
+    d, _ = tree.query(positions % boxsize if boxsize else positions, k=2)
+    return d[:, 1].min()
+
+
+# ------------------------------------------------------------------ brute force reference
+def brute_force(positions, velocities, width, height, e, r, n_collisions):
+    """Plain O(N^2)-per-event engine: every disk moves every event, all pairs and walls
+    are tested every event. Written independently of the package's kernels."""
+    x = positions.copy()
+    v = velocities.copy()
+    iu, ju = np.triu_indices(len(x), 1)
+    pairs = []
+    while len(pairs) < n_collisions:
+        dr = x[iu] - x[ju]
+        dv = v[iu] - v[ju]
+        b = np.einsum("ij,ij->i", dr, dv)
+        a = np.einsum("ij,ij->i", dv, dv)
+        c = np.einsum("ij,ij->i", dr, dr) - 4.0
+        disc = b * b - a * c
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tp = np.where((b < 0) & (disc > 0), c / (-b + np.sqrt(np.maximum(disc, 0))), np.inf)
+        with np.errstate(divide="ignore"):
+            tw = np.stack([np.where(v[:, 0] < 0, (1 - x[:, 0]) / v[:, 0], np.inf),
+                           np.where(v[:, 0] > 0, (width - 1 - x[:, 0]) / v[:, 0], np.inf),
+                           np.where(v[:, 1] < 0, (1 - x[:, 1]) / v[:, 1], np.inf),
+                           np.where(v[:, 1] > 0, (height - 1 - x[:, 1]) / v[:, 1], np.inf)])
+        k = int(np.argmin(tp))
+        w = np.unravel_index(int(np.argmin(tw)), tw.shape)
+        dt = min(tp[k], tw[w])
+        x += v * dt
+        if tp[k] <= tw[w]:
+            i, j = iu[k], ju[k]
+            n = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
+            g = v[i] - v[j]
+            gn = (g @ n) * n
+            gt = g - gn
+            dvel = 0.5 * (1 + r) * gn + 0.5 * (1 - e) * gt
+            v[i] -= dvel
+            v[j] += dvel
+            pairs.append((i, j))
+        else:
+            side, i = w
+            v[i, side // 2] *= -1
+    return np.array(pairs), x, v
+
+
+def test_matches_brute_force_engine():
+    """Same sequence of colliding pairs for 500 collisions, positions within 1e-9."""
+    spec = RunSpec(**PAPER, collisions=500, record_pairs=True, snapshot_every=500,
+                   seed=3)
+    run = simulate(spec)
+    pos0, vel0, w, h = geometry.initial_state(spec)
+    pairs, x, v = brute_force(pos0, vel0, w, h, 0.5, 1.0, 500)
+    np.testing.assert_array_equal(run.pairs, pairs)
+    np.testing.assert_allclose(run.snapshots.positions[-1], x, rtol=0, atol=1e-9)
+    v_engine = run.snapshots.physical_velocities()[-1]
+    np.testing.assert_allclose(v_engine, v, rtol=0, atol=1e-9)
+
+
+# ------------------------------------------------------------------ conservation laws
+def test_elastic_energy_and_momentum():
+    """e = r = 1: energy drift below 1e-12 over 1e5 collisions; in a periodic box momentum
+    is conserved; with walls it changes by exactly the recorded wall impulses."""
+    spec = RunSpec(**{**PAPER, "tangential_restitution": 1.0}, collisions=100_000,
+                   record_pressure=True)
+    run = simulate(spec)
+    unit = math.exp(run.attrs["final_log_velocity_unit"])
+    v = run.final_velocities * unit
+    e0 = 0.5 * (run.initial_velocities ** 2).sum()
+    e1 = 0.5 * (v ** 2).sum()
+    assert abs(e1 / e0 - 1) < 1e-12
+    assert np.ptp(run.log_E) < 1e-12
+    # Momentum change = impulses of the walls (left pushes +x, right -x, ...).
+    imp = run.pressure["wall_impulse"] * math.exp(run.pressure["log_velocity_unit"])
+    dp = v.sum(axis=0) - run.initial_velocities.sum(axis=0)
+    expected = np.array([imp[0] - imp[1], imp[2] - imp[3]])
+    np.testing.assert_allclose(dp, expected, atol=1e-9 * imp.sum())
+
+    periodic = simulate(RunSpec(**PAPER, boundary="periodic", collisions=50_000))
+    pv = periodic.final_velocities * math.exp(periodic.attrs["final_log_velocity_unit"])
+    assert np.abs(pv.sum(axis=0)).max() < 1e-12  # started at rest, stays at rest
+    assert periodic.counters["wall_hits"] == 0
+
+
+def test_renormalisation_changes_nothing():
+    """Forcing a renormalisation every 37 collisions keeps the event sequence and log E."""
+    base = dict(**PAPER, collisions=3000, record_pairs=True)
+    a = simulate(RunSpec(**base))
+    b = simulate(RunSpec(**base, segment_collisions=37))
+    assert b.counters["renormalisations"] >= 3000 // 37
+    np.testing.assert_array_equal(a.pairs, b.pairs)
+    np.testing.assert_allclose(a.log_E, b.log_E, rtol=0, atol=1e-9)
+
+
+def test_long_run_keeps_log_energy_and_no_overlap():
+    """1e6 collisions at the paper's parameters: no overlap in any snapshot, log E finite
+    and monotone, velocities renormalised many times without underflow."""
+    spec = RunSpec(**PAPER, collisions=1_000_000, snapshot_every=20_000)
+    run = simulate(spec)
+    w, h = run.box_width, run.box_height
+    for p in run.snapshots.positions:
+        assert min_pair_distance(p) >= 2 * (1 - 1e-9)
+        assert p[:, 0].min() >= 1 - 1e-9 and p[:, 0].max() <= w - 1 + 1e-9
+        assert p[:, 1].min() >= 1 - 1e-9 and p[:, 1].max() <= h - 1 + 1e-9
+    assert np.all(np.isfinite(run.log_E))
+    assert np.all(np.diff(run.log_E) <= 1e-12)  # only tangential loss, never a gain
+    assert run.log_E[-1] < -100  # E fell far below what a double can hold unscaled... in log
+    assert run.counters["renormalisations"] >= 5
+
+
+def test_dilute_dissipation_rate():
+    """Molecular chaos (dilute periodic gas, area fraction 0.02, N = 256): mean loss per
+    collision (1 - e^2) T / 2, so eps = (1 - e^2) / (2N) (MODEL.md) within 3%.
+
+    Measured over the first 40,000 collisions of two seeds: much later a dilute periodic
+    gas with tangential dissipation organises into aligned streams (velocity correlations
+    that break molecular chaos, and collisions become rare)."""
+    n, e, skip = 256, 0.5, 2000
+    rates = []
+    for seed in (7, 8):
+        spec = RunSpec(geometry="random", n_disks=n, area_fraction=0.02, boundary="periodic",
+                       tangential_restitution=e, collisions=40_000, seed=seed)
+        log_e = simulate(spec).log_E
+        rates.append(-(log_e[-1] - log_e[skip]) / (len(log_e) - 1 - skip))
+    assert abs(np.mean(rates) / ((1 - e * e) / (2 * n)) - 1) < 0.03
+
+
+@pytest.mark.parametrize("eta, z_known", [(0.3, 2.063), (0.5, 4.105)])
+def test_hard_disk_equation_of_state(eta, z_known):
+    """Periodic elastic box: collision-virial Z = 1 + sigma sum|g_n| / (2 N T t) within 1%
+    of the published hard-disk equation of state."""
+    n = 256
+    if eta == 0.3:
+        spec = RunSpec(geometry="random", n_disks=n, area_fraction=eta, boundary="periodic",
+                       tangential_restitution=1.0, collisions=100_000, seed=2)
+    else:
+        phi = math.sqrt(math.pi / (2 * math.sqrt(3) * eta))  # tight periodic lattice at eta
+        spec = RunSpec(geometry="tight", phi=phi, boundary="periodic",
+                       tangential_restitution=1.0, collisions=100_000, seed=2)
+    melt = simulate(spec)  # equilibrate (the lattice melts at 0.5)
+    unit = math.exp(melt.attrs["final_log_velocity_unit"])
+    start = (melt.final_positions % [melt.box_width, melt.box_height],
+             melt.final_velocities * unit, melt.box_width, melt.box_height)
+    measure = dataclass_replace(spec, collisions=1_000_000, record_pressure=True)
+    run = simulate(measure, initial=start)
+    p = run.pressure
+    v = run.final_velocities
+    temperature = 0.5 * (v ** 2).sum() / n  # same unit as the virial and time
+    z = 1 + p["collision_virial"] / (2 * n * temperature * p["elapsed_time"])
+    assert abs(z / z_known - 1) < 0.01, z
+
+
+def dataclass_replace(spec, **changes):
+    import dataclasses
+
+    return dataclasses.replace(spec, **changes)
+
+
+# ------------------------------------------------------------------ determinism, files
+def test_same_seed_same_file(tmp_path):
+    import h5py
+
+    spec = RunSpec(**PAPER, collisions=5000, snapshot_every=1000, trace_every=10,
+                   trace_disks=[0, 100], record_pressure=True)
+    simulate(spec, out=tmp_path / "a.h5")
+    simulate(spec, out=tmp_path / "b.h5")
+    with h5py.File(tmp_path / "a.h5") as fa, h5py.File(tmp_path / "b.h5") as fb:
+        names = []
+        fa.visit(lambda name: names.append(name) if isinstance(fa[name], h5py.Dataset) else None)
+        assert "energy/log_E" in names and "snapshots/positions" in names
+        for name in names:
+            np.testing.assert_array_equal(fa[name][()], fb[name][()], err_msg=name)
+        for key in ("spec", "seed", "phi", "geometry"):
+            assert fa.attrs[key] == fb.attrs[key]
+
+
+def test_run_file_layout(tmp_path):
+    """The documented layout, readable with plain h5py; log_E[0] is the initial state."""
+    import h5py
+
+    spec = RunSpec(**PAPER, collisions=1000, snapshot_every=256)
+    run = simulate(spec, out=tmp_path / "run.h5")
+    with h5py.File(tmp_path / "run.h5") as f:
+        log_e = f["energy/log_E"][()]
+        assert log_e.dtype == np.float64 and log_e.shape == (1001,)
+        v0 = f["initial/velocities"][()]
+        assert log_e[0] == pytest.approx(math.log(0.5 * (v0 ** 2).sum()), abs=1e-13)
+        assert f["snapshots/positions"].shape == (4, 256, 2)
+        assert list(f["snapshots/n_col"][()]) == [0, 256, 512, 768]
+        assert f.attrs["geometry"] == "tight"
+        assert f.attrs["area_fraction"] == pytest.approx(0.720, abs=1e-3)
+        assert f.attrs["complete"]
+        # Snapshot log E agrees with the energy series and with its own velocities.
+        snap_v = f["snapshots/velocities"][2] * math.exp(f["snapshots/log_velocity_unit"][2])
+        assert math.log(0.5 * (snap_v ** 2).sum()) == pytest.approx(log_e[512], abs=1e-12)
+    assert run.counters["disk_collisions"] == 1000
