@@ -8,6 +8,7 @@ from scipy.spatial import cKDTree
 
 from edmd import geometry, simulate
 from edmd.model import RunSpec
+from reference_engine import brute_force
 
 PAPER = dict(geometry="tight", phi=1.1, tangential_restitution=0.5)
 
@@ -17,48 +18,6 @@ def min_pair_distance(positions, width=None, height=None):
     tree = cKDTree(positions % boxsize if boxsize else positions, boxsize=boxsize)
     d, _ = tree.query(positions % boxsize if boxsize else positions, k=2)
     return d[:, 1].min()
-
-
-# ------------------------------------------------------------------ brute force reference
-def brute_force(positions, velocities, width, height, e, r, n_collisions):
-    """Plain O(N^2)-per-event engine: every disk moves every event, all pairs and walls
-    are tested every event. Written independently of the package's kernels."""
-    x = positions.copy()
-    v = velocities.copy()
-    iu, ju = np.triu_indices(len(x), 1)
-    pairs = []
-    while len(pairs) < n_collisions:
-        dr = x[iu] - x[ju]
-        dv = v[iu] - v[ju]
-        b = np.einsum("ij,ij->i", dr, dv)
-        a = np.einsum("ij,ij->i", dv, dv)
-        c = np.einsum("ij,ij->i", dr, dr) - 4.0
-        disc = b * b - a * c
-        with np.errstate(invalid="ignore", divide="ignore"):
-            tp = np.where((b < 0) & (disc > 0), c / (-b + np.sqrt(np.maximum(disc, 0))), np.inf)
-        with np.errstate(divide="ignore"):
-            tw = np.stack([np.where(v[:, 0] < 0, (1 - x[:, 0]) / v[:, 0], np.inf),
-                           np.where(v[:, 0] > 0, (width - 1 - x[:, 0]) / v[:, 0], np.inf),
-                           np.where(v[:, 1] < 0, (1 - x[:, 1]) / v[:, 1], np.inf),
-                           np.where(v[:, 1] > 0, (height - 1 - x[:, 1]) / v[:, 1], np.inf)])
-        k = int(np.argmin(tp))
-        w = np.unravel_index(int(np.argmin(tw)), tw.shape)
-        dt = min(tp[k], tw[w])
-        x += v * dt
-        if tp[k] <= tw[w]:
-            i, j = iu[k], ju[k]
-            n = (x[j] - x[i]) / np.linalg.norm(x[j] - x[i])
-            g = v[i] - v[j]
-            gn = (g @ n) * n
-            gt = g - gn
-            dvel = 0.5 * (1 + r) * gn + 0.5 * (1 - e) * gt
-            v[i] -= dvel
-            v[j] += dvel
-            pairs.append((i, j))
-        else:
-            side, i = w
-            v[i, side // 2] *= -1
-    return np.array(pairs), x, v
 
 
 def test_matches_brute_force_engine():
