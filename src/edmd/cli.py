@@ -71,6 +71,10 @@ def build_parser() -> argparse.ArgumentParser:
         sim.add_argument(_option(f), *ALIASES.get(f.name, ()), dest=f.name, **kwargs)
     sim.add_argument("--out", required=True, help="output HDF5 file")
     sim.add_argument("--quiet", action="store_true", help="no progress output")
+    sim.add_argument("--checkpoint", default=None,
+                     help="checkpoint file (default: OUT.checkpoint); a rerun resumes from it")
+    sim.add_argument("--checkpoint-every", type=float, default=60.0,
+                     help="seconds between checkpoints")
     info = sub.add_parser("info", help="summarise a run file")
     info.add_argument("path")
     return parser
@@ -97,7 +101,9 @@ def cmd_simulate(args) -> int:
     from .runner import simulate
 
     try:
-        run = simulate(spec, out=args.out, progress=not args.quiet)
+        run = simulate(spec, out=args.out, progress=not args.quiet,
+                       checkpoint=args.checkpoint or f"{args.out}.checkpoint",
+                       checkpoint_every_s=args.checkpoint_every)
     except (SpecError, SimulationError) as err:
         print(f"edmd simulate: error: {_cli_message(err)}", file=sys.stderr)
         return 1

@@ -8,6 +8,7 @@ trajectory, so a run resumed from a checkpoint taken at a boundary is bit-identi
 from __future__ import annotations
 
 import math
+import os
 import time
 
 import numpy as np
@@ -110,10 +111,11 @@ class Simulation:
     def step(self) -> int:
         return int(self.tally[K.T_STEP])
 
-    def run_to(self, n_stop: int):
-        """Advance to step n_stop. Stopping inside a segment changes nothing (the kernel
-        resumes where it left off); velocities are renormalised and the queue rebuilt only
-        at segment ends, which depend on the description and the trajectory alone."""
+    def run_to(self, n_stop: int, stop_at_boundary: bool = False):
+        """Advance to step n_stop (or to the next segment boundary if `stop_at_boundary`).
+        Stopping inside a segment changes nothing (the kernel resumes where it left off);
+        velocities are renormalised and the queue rebuilt only at segment ends, which
+        depend on the description and the trajectory alone."""
         while self.step < n_stop:
             if not self.queue_ready:
                 self._rebuild_queue()
@@ -133,6 +135,8 @@ class Simulation:
             self.wall_time += time.perf_counter() - t0
             if status == K.LOG_DROP or self.step >= self.segment_end:
                 self.renormalise()
+                if stop_at_boundary:
+                    return
             elif status != K.DONE:
                 self._fail(status)
 
@@ -152,6 +156,39 @@ class Simulation:
             "no disk-disk collision in over a million events: a single disk, disks that can "
             "never meet, or a dilute dissipative gas whose velocities aligned into streams "
             f"(set count_walls to count wall hits as time); {where}")
+
+    # ----------------------------------------------------------------- checkpoints
+    @property
+    def at_segment_boundary(self) -> bool:
+        """True right after a renormalisation: the state is then fully described by the
+        arrays (the event queue is rebuilt from them), so a checkpoint is exact."""
+        return not self.queue_ready
+
+    def save_checkpoint(self, path) -> None:
+        """Write every state and observer array atomically (temporary file, then rename)."""
+        if not self.at_segment_boundary:
+            raise RuntimeError("checkpoints are taken at segment boundaries only")
+        arrays = {k: v for k, v in vars(self).items() if isinstance(v, np.ndarray)}
+        tmp = f"{path}.part"
+        with open(tmp, "wb") as f:
+            np.savez(f, _spec=np.array(self.spec.to_json()), _wall_time=self.wall_time,
+                     **arrays)
+        os.replace(tmp, path)
+
+    def load_checkpoint(self, path) -> bool:
+        """Restore a checkpoint of the same run description; False if it is of another run."""
+        with np.load(path) as data:
+            if str(data["_spec"]) != self.spec.to_json():
+                return False
+            for key in data.files:
+                if not key.startswith("_"):
+                    current = getattr(self, key)
+                    if current.shape != data[key].shape:
+                        return False
+                    current[...] = data[key]
+            self.wall_time = float(data["_wall_time"])
+        self.queue_ready = False
+        return True
 
     # ----------------------------------------------------------------- results
     def counters(self) -> dict:

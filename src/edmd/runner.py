@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 import sys
 import time
 
@@ -43,11 +44,15 @@ class Progress:
         self.stream.flush()
 
 
-def simulate(spec: RunSpec, out=None, progress=None, initial=None) -> Run:
+def simulate(spec: RunSpec, out=None, progress=None, initial=None, checkpoint=None,
+             checkpoint_every_s: float = 60.0) -> Run:
     """Run the simulation described by `spec` (validated here) and return its `Run`.
 
     `initial` = (positions, velocities, width, height) replaces the geometry's start.
     `progress` is a callable(done, final=False) or True for the default reporter.
+    `checkpoint` is a file path: if it holds a checkpoint of this same run, the run resumes
+    from it (bit-identical to an uninterrupted run); while running, the state is saved
+    there at most every `checkpoint_every_s` seconds; it is deleted when the run is done.
     """
     spec.validate()
     if initial is None:
@@ -59,17 +64,29 @@ def simulate(spec: RunSpec, out=None, progress=None, initial=None) -> Run:
     geometry.check_no_overlap(positions, width, height, spec.boundary == "periodic")
     sim = Simulation(spec, positions, velocities, width, height)
     sim.start()
+    if checkpoint is not None and os.path.exists(checkpoint):
+        if sim.load_checkpoint(checkpoint) and progress:
+            print(f"resumed from {checkpoint} at step {sim.step}", file=sys.stderr)
     if progress is True:
         progress = Progress(spec.collisions)
     # Progress stops do not perturb the run (see Simulation.run_to).
     chunk = max(1000, spec.collisions // 100)
+    last_save = time.perf_counter()
     while sim.step < spec.collisions:
-        sim.run_to(min(spec.collisions, (sim.step // chunk + 1) * chunk))
+        sim.run_to(min(spec.collisions, (sim.step // chunk + 1) * chunk),
+                   stop_at_boundary=checkpoint is not None)
         if progress:
             progress(sim.step, final=sim.step >= spec.collisions)
+        if (checkpoint is not None and sim.at_segment_boundary
+                and time.perf_counter() - last_save >= checkpoint_every_s
+                and sim.step < spec.collisions):
+            sim.save_checkpoint(checkpoint)
+            last_save = time.perf_counter()
     run = collect(sim, positions, velocities, width, height)
     if out is not None:
         write_run(out, run)
+    if checkpoint is not None and os.path.exists(checkpoint):
+        os.remove(checkpoint)
     return run
 
 
