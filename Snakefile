@@ -1,0 +1,30 @@
+# Taguchi & Takayasu (1995), hard disks with tangentially inelastic collisions, reproduced.
+#   snakemake --cores 2                        all figures and the claims table (config/config.yaml)
+#   snakemake --cores 2 --configfile config/ci.yaml    the reduced configuration
+#   snakemake --cores 2 notebooks | paper | benchmarks
+# The rule graph is the table of contents: simulate -> analyse -> figures -> claims -> paper.
+
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/simulate.smk"
+include: "workflow/rules/analyse.smk"
+include: "workflow/rules/figures.smk"
+include: "workflow/rules/claims.smk"
+include: "workflow/rules/notebooks.smk"
+include: "workflow/rules/benchmarks.smk"
+include: "workflow/rules/paper.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_figures(),
+        f"{TABLES}/claims.csv",
+        f"{TABLES}/claims.md",

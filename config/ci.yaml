@@ -1,0 +1,69 @@
+# Reduced configuration for CI: same schema and scenes as config/config.yaml, N = 64 disks
+# (l_x = l_y = 8), 4 seeds, observation 40 x 64 collisions. Runs end to end in about a minute.
+
+seeds_per_job: 4
+
+readings:
+  tight: {paper: paper_tight, control: elastic_tight}
+  literal: {paper: paper_literal, control: elastic_literal}
+
+scenes:
+  paper_tight:
+    geometry: tight
+    phi: 1.1
+    tangential_restitution: 0.5
+    lx: 8
+    ly: 8
+    seeds: 4
+    transient: 1280
+    collisions: 2560
+    observables:
+      energy: {stride: 1}
+      snapshots: {every: 64}
+      traces: {every: 4, disks: 8}
+  paper_literal:
+    geometry: literal
+    phi: 1.1
+    tangential_restitution: 0.5
+    lx: 8
+    ly: 8
+    seeds: 4
+    transient: 1280
+    collisions: 2560
+    observables:
+      energy: {stride: 1}
+      snapshots: {every: 64}
+      traces: {every: 4, disks: 8}
+  elastic_tight:
+    geometry: tight
+    phi: 1.1
+    tangential_restitution: 1.0
+    lx: 8
+    ly: 8
+    seeds: 4
+    transient: 1280
+    collisions: 2560
+    observables:
+      energy: {stride: 64}
+      snapshots: {every: 64}
+      traces: {every: 4, disks: 8}
+  elastic_literal:
+    geometry: literal
+    phi: 1.1
+    tangential_restitution: 1.0
+    lx: 8
+    ly: 8
+    seeds: 4
+    transient: 1280
+    collisions: 2560
+    observables:
+      energy: {stride: 64}
+      snapshots: {every: 64}
+      traces: {every: 4, disks: 8}
+
+analysis:
+  spectrum: {sample_every: 10, null_repeats: 5}
+  lorentzian: {segment: 64}
+
+figures:
+  billiard: {bounces: 30}

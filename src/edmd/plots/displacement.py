@@ -1,0 +1,56 @@
+"""Fig. 6: displacement vectors x_i(n + dn) - x_i(n) over the box, with coarse vorticity."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import describe, panel_label, use_style
+
+
+def _panel(fig, ax, d, title):
+    from matplotlib.patches import Rectangle
+
+    w, h = float(d["box_width"]), float(d["box_height"])
+    om = np.asarray(d["vorticity"], dtype=float)
+    scale = np.nanmax(np.abs(om)) or 1.0
+    xc, yc = np.asarray(d["x_cells"]), np.asarray(d["y_cells"])
+    x_edges = np.linspace(0, w, xc.size + 1)
+    y_edges = np.linspace(0, h, yc.size + 1)
+    mesh = ax.pcolormesh(x_edges, y_edges, om, cmap="RdBu_r", vmin=-scale, vmax=scale,
+                         alpha=0.55, shading="flat")
+    p, u = np.asarray(d["positions"]), np.asarray(d["displacements"])
+    ax.quiver(p[:, 0], p[:, 1], u[:, 0], u[:, 1], angles="xy", scale_units="xy", scale=1.0,
+              width=0.004, headwidth=3.5, color="k")
+    ax.add_patch(Rectangle((0, 0), w, h, fill=False, lw=1.5, ec="k"))
+    ax.set_xlim(-2, w + 2)
+    ax.set_ylim(-2, h + 2)
+    ax.set_aspect("equal")
+    ax.set_xlabel("$x / a$")
+    ax.set_ylabel("$y / a$")
+    ax.set_title(title, fontsize=7.5)
+    cb = fig.colorbar(mesh, ax=ax, shrink=0.85, pad=0.02, aspect=30)
+    cb.set_label(r"coarse-grained vorticity $\omega$", fontsize=7)
+
+
+def displacement_figure(rows):
+    """rows: list of dicts(paper=field, control=field), one row per geometry reading.
+    A field: positions, displacements [N, 2], box_width, box_height, x_cells, y_cells,
+    vorticity [ny, nx], n_start, n_end, seed, ratio_mean, ratio_err, info."""
+    plt = use_style()
+    aspects = [float(r["paper"]["box_height"]) / float(r["paper"]["box_width"]) for r in rows]
+    fig, axes = plt.subplots(len(rows), 2, figsize=(7.4, 2.9 * sum(aspects) + 1.1 * len(rows)),
+                             squeeze=False, gridspec_kw={"height_ratios": aspects})
+    for k, row in enumerate(rows):
+        for j, role in enumerate(("paper", "control")):
+            d = row[role]
+            title = (f"{describe(d['info'])}\nseed {int(d['seed'])}, $n$ = {int(d['n_start'])}"
+                     f"-{int(d['n_end'])};  $S/S_{{null}}$ = "
+                     f"{float(d['ratio_mean']):.2f} $\\pm$ {float(d['ratio_err']):.2f}")
+            _panel(fig, axes[k, j], d, title)
+            panel_label(axes[k, j], "abcdef"[2 * k + j])
+    d = rows[0]["paper"]
+    fig.suptitle(f"Fig. 6  Displacements $x_i(n+\\delta n) - x_i(n)$, "
+                 f"$\\delta n$ = {int(d['n_end'] - d['n_start'])} collisions (arrows to scale)\n"
+                 "colour: coarse-grained vorticity; $S/S_{null}$: its enstrophy over that of "
+                 "shuffled displacements (mean $\\pm$ s.e. over seeds)")
+    return fig

@@ -1,0 +1,33 @@
+"""Supplementary Fig. S1: single-disk spectra of v~_x and their Lorentzian fits, e = 0.5 vs 1."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import describe_pair, panel_label, use_style
+
+
+def lorentzian_figure(rows):
+    """rows: list of dicts(paper=spectrum, control=spectrum), one panel per reading.
+    A spectrum: f, power, tau, tau_err, A, fit_fmax, series, dt, info."""
+    plt = use_style()
+    fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.3), squeeze=False)
+    for k, (ax, row) in enumerate(zip(axes[0], rows)):
+        for role, colour in (("paper", "C0"), ("control", "C1")):
+            s = row[role]
+            f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
+            ax.loglog(f, P, color=colour, lw=0.8, alpha=0.8,
+                      label=f"e = {s['info']['e']:g} ({int(s['series'])} disk traces)")
+            tau = float(s["tau"])
+            ax.loglog(f, float(s["A"]) / (1 + (2 * np.pi * f * tau) ** 2), "--", color=colour,
+                      lw=1.2, label=f"Lorentzian, $\\tau$ = {tau:.0f} $\\pm$ "
+                                    f"{float(s['tau_err']):.0f} collisions")
+        ax.axvline(float(row["paper"]["fit_fmax"]), color="0.6", lw=0.6, ls=":")
+        ax.set_xlabel("$f$ (1 / collision)")
+        ax.set_ylabel(r"$S_{\tilde v_x}(f)$ (per unit variance)")
+        ax.set_title(describe_pair(row["paper"]["info"], row["control"]["info"]), fontsize=7.5)
+        ax.legend(loc="lower left", fontsize=6.5)
+        panel_label(ax, "abcd"[k])
+    fig.suptitle(r"Fig. S1  Power spectrum of one disk's $\tilde v_x$: Lorentzian "
+                 r"$A / (1 + (2\pi f \tau)^2)$, fitted below the dotted line")
+    return fig

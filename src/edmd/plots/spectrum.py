@@ -1,0 +1,45 @@
+"""Fig. 4: power spectrum of E~ with its fitted slope, a 1/f^2 guide and the shuffled null."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import describe, panel_label, use_style
+
+
+def fit_line(log_f, log_P, err, slope):
+    """Intercept of log10 P = c + slope log10 f through binned points (weights 1/err^2)."""
+    w = 1.0 / np.asarray(err) ** 2
+    return float(np.sum(w * (np.asarray(log_P) - slope * np.asarray(log_f))) / np.sum(w))
+
+
+def spectrum_figure(spectra):
+    """spectra: {label: dict(f, power, power_err, null_power, slope, slope_err, null_slope,
+    null_slope_err, fit_fmin, fit_fmax, binned_log_f, binned_log_P, binned_err, segments,
+    length, dt, info)}, one panel each."""
+    plt = use_style()
+    fig, axes = plt.subplots(1, len(spectra), figsize=(3.6 * len(spectra), 3.3), squeeze=False)
+    for k, (ax, (label, s)) in enumerate(zip(axes[0], spectra.items())):
+        f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
+        ax.loglog(f, np.asarray(s["null_power"])[1:], color="0.6", lw=0.8,
+                  label=f"shuffled-increment null: {s['null_slope']:.2f} $\\pm$ "
+                        f"{s['null_slope_err']:.2f}")
+        ax.loglog(f, P, color="C0", lw=0.8, label=r"$\tilde E$")
+        bx, by, be = s["binned_log_f"], s["binned_log_P"], s["binned_err"]
+        ax.errorbar(10**bx, 10**by, yerr=np.log(10) * 10**by * be, fmt="o", color="C0",
+                    ms=3, zorder=3)
+        c = fit_line(bx, by, be, s["slope"])
+        xf = np.array([s["fit_fmin"], s["fit_fmax"]])
+        ax.loglog(xf, 10**c * xf ** s["slope"], color="C1", lw=1.6,
+                  label=f"fit: slope {s['slope']:.2f} $\\pm$ {s['slope_err']:.2f}")
+        # 1/f^2 guide, a factor 3 above the data at the lowest frequency.
+        ax.loglog(f, 3 * P[0] * (f / f[0]) ** -2.0, "k--", lw=0.8, label="$1/f^2$")
+        ax.set_xlabel("$f$ (1 / collision)")
+        ax.set_ylabel(r"$S_{\tilde E}(f)$")
+        ax.set_title(describe(s["info"]))
+        ax.legend(loc="upper right", fontsize=6.5)
+        panel_label(ax, "abcd"[k])
+    s = next(iter(spectra.values()))
+    fig.suptitle(f"Fig. 4  Power spectrum of $\\tilde E$: {s['length']} samples every "
+                 f"{s['dt']:g} collisions, averaged over {s['segments']} runs, Hann window")
+    return fig

@@ -1,0 +1,124 @@
+"""Figure functions on synthetic arrays: they draw, state the run parameters, and save
+byte-identical files."""
+
+import numpy as np
+import pytest
+
+from edmd.plots import describe, save
+from edmd.plots.energy import thin
+from edmd.plots.spectrum import fit_line
+
+INFO = dict(geometry="tight", phi=1.1, e=0.5, r=1.0, n_disks=256, seeds=10, transient=100,
+            collisions=1000, scene="paper_tight")
+CONTROL = dict(INFO, e=1.0, scene="elastic_tight")
+
+
+def test_describe_states_reading_phi_e_n_and_seeds():
+    text = describe(INFO)
+    for piece in ("tight reading", "1.1", "e = 0.5", "N = 256", "10 seeds"):
+        assert piece in text
+
+
+def test_fit_line_recovers_the_intercept_of_a_power_law():
+    x = np.linspace(-4, -2, 8)
+    assert fit_line(x, 0.7 - 2 * x, np.full(8, 0.1), -2.0) == pytest.approx(0.7)
+
+
+def test_thin_keeps_at_most_the_requested_points():
+    assert thin(15361, 2000) == 8 and len(range(0, 15361, thin(15361, 2000))) <= 2000
+    assert thin(10, 2000) == 1
+
+
+def _energy_series(rng):
+    n = np.arange(1101)
+    log_E = -1e-3 * n + np.cumsum(rng.normal(0, 0.01, (3, n.size)), axis=1)
+    return dict(n_col=n, log_E=log_E, log_E_scaled=log_E + 1e-3 * n, eps=np.full(3, 1e-3),
+                transient=100, info=INFO)
+
+
+def _spectrum(rng):
+    f = np.fft.rfftfreq(1024, 10.0)
+    P = np.r_[0, f[1:] ** -2.0]
+    binned_f = np.linspace(-4, -2, 6)
+    return dict(f=f, power=P, power_err=0.1 * P, null_power=P, null_power_err=0.1 * P,
+                slope=-2.0, slope_err=0.05, null_slope=-2.0, null_slope_err=0.02,
+                fit_fmin=f[1], fit_fmax=0.01, binned_log_f=binned_f,
+                binned_log_P=-2 * binned_f, binned_err=np.full(6, 0.05), segments=10,
+                length=1024, dt=10.0, info=INFO)
+
+
+def _pdf(info, k):
+    v = np.linspace(-5.85, 5.85, 40)
+    d = np.exp(-np.abs(v) * np.sqrt(2)) / np.sqrt(2)
+    return dict(v=v, density=d, error=0.1 * d, density_normalised=d, error_normalised=0.1 * d,
+                gauss_sigma=1.0, exp_b=0.7, gauss_sigma_normalised=1.0, exp_b_normalised=0.7,
+                kurtosis_pooled=k, kurtosis_pooled_err=0.1, kurtosis_normalised=k,
+                kurtosis_normalised_err=0.1, snapshots=40, info=info)
+
+
+def _field(rng, info):
+    p = rng.uniform(0, 30, (64, 2))
+    return dict(positions=p, displacements=rng.normal(0, 1, (64, 2)), box_width=30.0,
+                box_height=30.0, x_cells=np.arange(3) * 10 + 5, y_cells=np.arange(3) * 10 + 5,
+                vorticity=rng.normal(0, 1, (3, 3)), n_start=100, n_end=1100, seed=1,
+                ratio_mean=2.0, ratio_err=0.1, info=info)
+
+
+def _lorentz(info):
+    f = np.fft.rfftfreq(256, 8.0)
+    return dict(f=f, power=100 / (1 + (2 * np.pi * f * 100) ** 2), tau=100.0, tau_err=2.0,
+                A=100.0, fit_fmax=0.0125, series=16, dt=8.0, info=info)
+
+
+def _figures(rng):
+    from edmd.plots.billiard import billiard_figure
+    from edmd.plots.box import box_figure
+    from edmd.plots.displacement import displacement_figure
+    from edmd.plots.energy import energy_figure, scaled_energy_figure
+    from edmd.plots.lorentzian import lorentzian_figure
+    from edmd.plots.pdf import pdf_figure
+    from edmd.plots.spectrum import spectrum_figure
+
+    lattice = dict(phi=1.0, positions=rng.uniform(1, 9, (4, 2)), width=10.0, height=10.0,
+                   area_fraction=0.5)
+    series = {"paper_tight": _energy_series(rng)}
+    theta = np.linspace(0, 2 * np.pi, 60, endpoint=False)
+    return {
+        "box": box_figure([dict(reading="tight", lx=2, ly=2, dense=lattice,
+                                expanded=dict(lattice, phi=1.3, width=13.0, height=13.0))]),
+        "energy": energy_figure(series),
+        "scaled": scaled_energy_figure(series),
+        "spectrum": spectrum_figure({"paper_tight": _spectrum(rng)}),
+        "pdf": pdf_figure([dict(paper=_pdf(INFO, 2.0), control=_pdf(CONTROL, 0.0))]),
+        "displacement": displacement_figure([dict(paper=_field(rng, INFO),
+                                                  control=_field(rng, CONTROL))]),
+        "billiard": billiard_figure(1.1, 2.2 * np.c_[np.cos(theta[::10]), np.sin(theta[::10])],
+                                    0.2 * np.c_[np.cos(theta), np.sin(theta)],
+                                    rng.uniform(-0.1, 0.1, (5, 2)), 0.14, 0.31),
+        "lorentzian": lorentzian_figure([dict(paper=_lorentz(INFO), control=_lorentz(CONTROL))]),
+    }
+
+
+def test_every_figure_draws_and_states_its_parameters():
+    import matplotlib.pyplot as plt
+
+    figures = _figures(np.random.default_rng(1))
+    for name, fig in figures.items():
+        text = " ".join(t.get_text() for t in fig.findobj(match=lambda a: hasattr(a, "get_text")))
+        assert "Fig." in text, name
+        if name not in ("box", "billiard"):
+            assert "tight reading" in text and "N = 256" in text, name
+        plt.close(fig)
+
+
+def test_saved_figures_are_byte_identical(tmp_path):
+    import matplotlib.pyplot as plt
+
+    blobs = []
+    for k in range(2):
+        fig = _figures(np.random.default_rng(2))["spectrum"]
+        paths = [tmp_path / f"s{k}.pdf", tmp_path / f"s{k}.png"]
+        save(fig, paths)
+        plt.close(fig)
+        blobs.append([p.read_bytes() for p in paths])
+    assert blobs[0] == blobs[1]

@@ -1,0 +1,104 @@
+# One job per analysis stage, looping over the scenes that stage serves (measured: a job costs
+# about a second of start-up and imports, so one job per scene per stage would dominate a
+# rebuild). Each stage writes one small file per scene and a summary table, one row per scene.
+
+
+rule dissipation:
+    input:
+        unpack(runs_of(ENERGY_SCENES)),
+        code=ANALYSIS_SRC,
+    output:
+        series=expand(analysis_file("{scene}", "energy.npz"), scene=ENERGY_SCENES),
+        runs=expand(analysis_file("{scene}", "dissipation.csv"), scene=ENERGY_SCENES),
+        table=f"{TABLES}/dissipation.csv",
+    log:
+        f"{LOGS}/analyse/dissipation.log",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        scenes=scene_infos(ENERGY_SCENES),
+        windows=ANALYSIS["dissipation"]["windows"],
+    script:
+        "../scripts/dissipation.py"
+
+
+rule energy_spectrum:
+    input:
+        series=expand(analysis_file("{scene}", "energy.npz"), scene=SPECTRUM_SCENES),
+        code=ANALYSIS_SRC,
+    output:
+        spectra=expand(analysis_file("{scene}", "spectrum.npz"), scene=SPECTRUM_SCENES),
+        table=f"{TABLES}/spectra.csv",
+    log:
+        f"{LOGS}/analyse/energy_spectrum.log",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        scenes=scene_infos(SPECTRUM_SCENES),
+        sample_every=ANALYSIS["spectrum"]["sample_every"],
+        window=ANALYSIS["spectrum"]["window"],
+        fit_bins=ANALYSIS["spectrum"]["fit_bins"],
+        null_repeats=ANALYSIS["spectrum"]["null_repeats"],
+    script:
+        "../scripts/energy_spectrum.py"
+
+
+rule velocity_pdf:
+    input:
+        unpack(runs_of(SNAPSHOT_SCENES)),
+        series=expand(analysis_file("{scene}", "energy.npz"), scene=SNAPSHOT_SCENES),
+        code=ANALYSIS_SRC,
+    output:
+        pdfs=expand(analysis_file("{scene}", "pdf.npz"), scene=SNAPSHOT_SCENES),
+        table=f"{TABLES}/pdf.csv",
+    log:
+        f"{LOGS}/analyse/velocity_pdf.log",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        scenes=scene_infos(SNAPSHOT_SCENES),
+        bins=ANALYSIS["pdf"]["bins"],
+        range=ANALYSIS["pdf"]["range"],
+    script:
+        "../scripts/velocity_pdf.py"
+
+
+rule displacement_field:
+    input:
+        unpack(runs_of(SNAPSHOT_SCENES)),
+        code=ANALYSIS_SRC,
+    output:
+        fields=expand(
+            analysis_file("{scene}", "displacement.npz"), scene=SNAPSHOT_SCENES
+        ),
+        table=f"{TABLES}/displacement.csv",
+    log:
+        f"{LOGS}/analyse/displacement_field.log",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        scenes=scene_infos(SNAPSHOT_SCENES),
+        lag_snapshots=ANALYSIS["displacement"]["lag_snapshots"],
+        grid=ANALYSIS["displacement"]["grid"],
+        shuffles=ANALYSIS["displacement"]["shuffles"],
+    script:
+        "../scripts/displacement_field.py"
+
+
+rule single_disk_spectrum:
+    input:
+        unpack(runs_of(TRACE_SCENES)),
+        series=expand(analysis_file("{scene}", "energy.npz"), scene=TRACE_SCENES),
+        code=ANALYSIS_SRC,
+    output:
+        spectra=expand(analysis_file("{scene}", "lorentzian.npz"), scene=TRACE_SCENES),
+        table=f"{TABLES}/lorentzian.csv",
+    log:
+        f"{LOGS}/analyse/single_disk_spectrum.log",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        scenes=scene_infos(TRACE_SCENES),
+        segment=ANALYSIS["lorentzian"]["segment"],
+    script:
+        "../scripts/single_disk_spectrum.py"

@@ -1,0 +1,24 @@
+# The claims table: one row per claim of the paper and geometry reading, with a verdict
+# computed from the analysis tables and the thresholds in config (claims:).
+
+
+rule claims:
+    input:
+        dissipation=f"{TABLES}/dissipation.csv",
+        spectra=f"{TABLES}/spectra.csv",
+        pdf=f"{TABLES}/pdf.csv",
+        displacement=f"{TABLES}/displacement.csv",
+        lorentzian=f"{TABLES}/lorentzian.csv",
+    output:
+        csv=f"{TABLES}/claims.csv",
+        md=f"{TABLES}/claims.md",
+    log:
+        f"{LOGS}/claims.log",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        readings=readings_params(),
+        scenes=scene_infos(list(SCENES)),
+        thresholds=config["claims"],
+    script:
+        "../scripts/claims.py"

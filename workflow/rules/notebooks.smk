@@ -1,0 +1,23 @@
+# The exploration notebook, executed so CI proves it still runs (`snakemake notebooks`).
+# Not in the default target: starting a Jupyter kernel costs seconds of a warm rebuild.
+
+
+rule explore_run:
+    input:
+        run=lambda wildcards: batch_dirs(PAPER_SCENES[0])[0],
+        series=analysis_file(PAPER_SCENES[0], "energy.npz"),
+    output:
+        summary="results/notebooks/explore_run.txt",
+    log:
+        notebook="results/notebooks/explore_run.log.ipynb",
+    conda:
+        "../envs/edmd.yaml"
+    params:
+        scene=scene_info(PAPER_SCENES[0]),
+    notebook:
+        "../notebooks/explore_run.py.ipynb"
+
+
+rule notebooks:
+    input:
+        rules.explore_run.output,

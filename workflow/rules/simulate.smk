@@ -1,0 +1,26 @@
+# One job simulates a batch of seeds of one scene (config seeds_per_job): a local rebuild pays
+# the imports and the JIT once per batch, a cluster run can fan out with seeds_per_job: 1.
+
+
+rule simulate:
+    input:
+        ENGINE_SRC,
+    output:
+        directory(f"{RUNS}/{{scene}}/{{batch}}"),
+    log:
+        f"{LOGS}/simulate/{{scene}}/{{batch}}.log",
+    benchmark:
+        "results/benchmarks/simulate/{scene}/{batch}.tsv"
+    wildcard_constraints:
+        scene="[A-Za-z][A-Za-z0-9_]*",
+        batch=r"seeds\d+-\d+",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=60,
+        mem_mb=1000,
+    params:
+        spec=lambda wildcards: run_spec(wildcards.scene),
+        seeds=batch_seeds,
+    script:
+        "../scripts/simulate.py"

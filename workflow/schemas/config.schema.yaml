@@ -1,0 +1,236 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+title: Configuration of the Taguchi & Takayasu (1995) reproduction
+description: >
+  Every key is documented in config/README.md. Defaults below are filled in by
+  snakemake.utils.validate, so a config file only needs to state what differs.
+type: object
+additionalProperties: false
+required: [scenes, readings]
+
+properties:
+  seeds_per_job:
+    type: integer
+    minimum: 1
+    default: 10
+    description: >
+      Seeds simulated one after another in one job. Large values make a local rebuild
+      fast (one process pays its imports once); 1 gives one job per seed for a cluster.
+
+  readings:
+    type: object
+    description: >
+      The two readings of the paper's box height (tight, literal), each naming the
+      scene of the paper's run and its elastic (e = 1) control.
+    minProperties: 1
+    propertyNames: {enum: [tight, literal]}
+    additionalProperties:
+      type: object
+      additionalProperties: false
+      required: [paper, control]
+      properties:
+        paper: {type: string, description: "scene of the paper's run (e = 0.5)"}
+        control: {type: string, description: "the same scene with e = 1"}
+
+  scenes:
+    type: object
+    minProperties: 1
+    propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
+    additionalProperties: {$ref: "#/$defs/scene"}
+
+  analysis:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      dissipation:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          windows:
+            type: integer
+            minimum: 1
+            default: 8
+            description: eps is also measured in this many equal windows of the observation
+      spectrum:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          sample_every:
+            type: integer
+            minimum: 1
+            default: 10
+            description: E~ is sampled every this many collisions (paper 10)
+          window:
+            type: string
+            enum: [hann, boxcar]
+            default: hann
+          fit_bins:
+            type: integer
+            minimum: 3
+            default: 12
+            description: log-spaced frequency bins for the slope fit
+          null_repeats:
+            type: integer
+            minimum: 1
+            default: 20
+            description: shuffles per run for the shuffled-increment null model
+      pdf:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          bins:
+            type: integer
+            minimum: 5
+            default: 41
+          range:
+            type: number
+            exclusiveMinimum: 0
+            default: 6.0
+            description: histogram range in units of the standard deviation of v~_x
+      displacement:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          lag_snapshots:
+            type: integer
+            minimum: 1
+            default: 20
+            description: dn in snapshot intervals (paper 20 x 256 collisions)
+          grid:
+            type: integer
+            minimum: 2
+            default: 6
+            description: coarse-graining cells along x for the vorticity map
+          shuffles:
+            type: integer
+            minimum: 1
+            default: 40
+            description: shuffled fields per displacement field for the eddy null models
+      lorentzian:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          segment:
+            type: integer
+            minimum: 8
+            default: 256
+            description: samples per periodogram segment of a single disk's v~_x
+
+  figures:
+    type: object
+    additionalProperties: false
+    default: {}
+    properties:
+      box:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          lx: {type: integer, minimum: 1, default: 6}
+          ly: {type: integer, minimum: 2, default: 6}
+          phi_dense: {type: number, minimum: 1.0, default: 1.0}
+          phi_expanded: {type: number, minimum: 1.0, default: 1.3}
+      billiard:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          phi: {type: number, exclusiveMinimum: 1.0, default: 1.1}
+          bounces: {type: integer, minimum: 1, default: 60}
+          seed: {type: integer, minimum: 0, default: 1}
+
+  claims:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: thresholds that turn the measured numbers into verdicts
+    properties:
+      sigmas:
+        type: number
+        exclusiveMinimum: 0
+        default: 2.0
+        description: a difference counts when it exceeds this many standard errors
+      fit_quality_min:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.99
+        description: R^2 of the straight-line fit to log E(n_col) needed for "exponential"
+      eps_drift_max:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+        description: largest relative spread of the windowed eps for "a constant rate"
+      slope_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.3
+        description: "|alpha + 2| allowed for 'close to -2' (on top of the error bar)"
+      tau_tolerance:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.2
+        description: relative difference of relaxation times still called indistinguishable
+
+$defs:
+  scene:
+    type: object
+    additionalProperties: false
+    properties:
+      geometry:
+        type: string
+        enum: [tight, literal]
+        default: tight
+        description: reading of the paper's box height (MODEL.md)
+      boundary: {type: string, enum: [walls, periodic], default: walls}
+      phi: {type: number, minimum: 1.0, default: 1.1, description: expansion rate}
+      tangential_restitution: {type: number, minimum: 0, maximum: 1, default: 0.5}
+      normal_restitution: {type: number, exclusiveMinimum: 0, maximum: 1, default: 1.0}
+      lx: {type: integer, minimum: 1, default: 16}
+      ly: {type: integer, minimum: 2, default: 16}
+      seeds: {type: integer, minimum: 1, default: 10, description: number of runs}
+      first_seed: {type: integer, minimum: 0, default: 1}
+      transient:
+        type: integer
+        minimum: 0
+        default: 5120
+        description: collisions simulated and discarded before the observation
+      collisions:
+        type: integer
+        minimum: 1
+        default: 10240
+        description: collisions observed after the transient (paper 40 x 256)
+      count_walls:
+        type: boolean
+        default: false
+        description: n_col counts wall hits too
+      observables:
+        type: object
+        additionalProperties: false
+        default: {}
+        properties:
+          energy:
+            type: object
+            additionalProperties: false
+            properties:
+              stride: {type: integer, minimum: 1, default: 1}
+          snapshots:
+            type: object
+            additionalProperties: false
+            properties:
+              every: {type: integer, minimum: 1, default: 256}
+          traces:
+            type: object
+            additionalProperties: false
+            properties:
+              every: {type: integer, minimum: 1, default: 8}
+              disks:
+                type: integer
+                minimum: 1
+                default: 16
+                description: number of traced disks, spread evenly over the indices

@@ -1,0 +1,69 @@
+"""Power spectrum of E~ (Fig. 4): the paper's sampling, a fitted slope, the shuffled null."""
+
+import numpy as np
+
+from edmd.analysis.scaled import scaled_energy
+from edmd.analysis.spectra import (
+    log_binned_spectrum,
+    loglog_slope,
+    power_spectrum,
+    sample_series,
+    shuffled_increment_null,
+)
+from script_common import as_list, output_for, redirect_output, write_csv
+
+redirect_output(snakemake)
+p = snakemake.params
+rng = np.random.default_rng(19950101)
+summary = []
+for scene, info in p.scenes.items():
+    path = [f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0]
+    data = np.load(path)
+    stride = int(data["stride"])
+    if p.sample_every % stride:
+        raise ValueError(f"scene {scene}: spectrum.sample_every = {p.sample_every} is not a "
+                         f"multiple of the energy stride {stride}")
+    start = int(data["transient"]) // stride
+    every = p.sample_every // stride
+    length = info["collisions"] // p.sample_every  # paper: 10240 / 10 = 1024 points
+    dt = float(p.sample_every)
+
+    def segments(log_E_rows):
+        return np.concatenate([
+            sample_series(scaled_energy(row[start:], eps, n0=int(data["transient"]),
+                                        stride=stride), every, length, 1)
+            for row, eps in zip(log_E_rows, data["eps"])
+        ])
+
+    f, P, P_err = power_spectrum(segments(data["log_E"]), dt=dt, window=p.window)
+    null_rows = [shuffled_increment_null(row[start:], rng)
+                 for row in data["log_E"] for _ in range(p.null_repeats)]
+    null_eps = np.repeat(data["eps"], p.null_repeats)
+    null_segments = np.concatenate([
+        sample_series(scaled_energy(row, eps, stride=stride), every, length, 1)
+        for row, eps in zip(null_rows, null_eps)
+    ])
+    _, P_null, P_null_err = power_spectrum(null_segments, dt=dt, window=p.window)
+    # Fit from the lowest frequency to 0.1 / dt: above, the discrete-time random walk
+    # spectrum flattens towards Nyquist (spectra.loglog_slope).
+    fmin, fmax = f[1], 0.1 / dt
+    slope, slope_err = loglog_slope(f, P, fmin, fmax, p.fit_bins, P_err=P_err)
+    null_slope, null_slope_err = loglog_slope(f, P_null, fmin, fmax, p.fit_bins,
+                                              P_err=P_null_err)
+    bx, by, berr, _ = log_binned_spectrum(f, P, fmin, fmax, p.fit_bins, P_err=P_err)
+    np.savez_compressed(
+        output_for(snakemake.output.spectra, scene, "spectrum.npz"),
+        f=f, power=P, power_err=P_err, null_power=P_null, null_power_err=P_null_err,
+        slope=slope, slope_err=slope_err, null_slope=null_slope, null_slope_err=null_slope_err,
+        fit_fmin=fmin, fit_fmax=fmax, binned_log_f=bx, binned_log_P=by, binned_err=berr,
+        segments=len(data["eps"]), length=length, dt=dt, null_repeats=p.null_repeats,
+    )
+    summary.append(dict(
+        scene=scene, geometry=info["geometry"], phi=info["phi"], e=info["e"],
+        n_disks=info["n_disks"], seeds=len(data["eps"]), samples=length, sample_every=dt,
+        slope=slope, slope_err=slope_err, null_slope=null_slope, null_slope_err=null_slope_err,
+        fit_fmin=float(fmin), fit_fmax=float(fmax),
+    ))
+    print(f"{scene}: slope {slope:.3f} +- {slope_err:.3f}, null {null_slope:.3f} +- "
+          f"{null_slope_err:.3f}")
+write_csv(snakemake.output.table, summary)
