@@ -22,7 +22,8 @@ class SimulationError(RuntimeError):
 
 
 class Simulation:
-    def __init__(self, spec: RunSpec, positions, velocities, width: float, height: float):
+    def __init__(self, spec: RunSpec, positions, velocities, width: float, height: float,
+                 queue: str = "tree"):
         self.spec = spec
         n = positions.shape[0]
         self.n = n
@@ -36,7 +37,11 @@ class Simulation:
                             f"and high (got {width:.4g} x {height:.4g})")
         self.box = np.array([width, height, width / ncx, height / ncy,
                              spec.tangential_restitution, spec.normal_restitution])
-        self.grid = np.array([ncx, ncy, int(periodic), int(spec.count_walls)], np.int64)
+        if queue not in K.QUEUES:
+            raise ValueError(f"queue = {queue!r}: must be one of {', '.join(K.QUEUES)}")
+        self.queue = queue  # event-queue design (kernels.py); both give identical runs
+        self.grid = np.array([ncx, ncy, int(periodic), int(spec.count_walls),
+                              K.QUEUES[queue]], np.int64)
         self.pos = np.array(positions, np.float64, copy=True)
         self.vel = np.array(velocities, np.float64, copy=True)
         self.tloc = np.zeros(n)
@@ -50,8 +55,9 @@ class Simulation:
         self.ev_kind = np.zeros(n, np.int64)
         self.ev_partner = np.zeros(n, np.int64)
         self.ev_pcount = np.zeros(n, np.int64)
-        self.leaf_base = 1 << max(1, (n - 1).bit_length())
-        self.tree = np.zeros(2 * self.leaf_base, np.int64)
+        self.leaf_base = K.leaf_base_for(n)
+        self.tree = np.zeros((K.queue_rows(n), 2))  # (time, disk) rows of the queue
+        self.qslot = np.zeros(n, np.int64)  # heap row of each disk (heap queue only)
         self.clock = np.zeros(K.CLOCK_SIZE)
         self.tally = np.zeros(K.TALLY_SIZE, np.int64)
         # Target energy after renormalisation: mean |v|^2 = 1 per disk.
@@ -105,7 +111,8 @@ class Simulation:
     def _rebuild_queue(self):
         K.predict_all(self.pos, self.vel, self.tloc, self.counts, self.cell_of, self.head,
                       self.nxt, self.box, self.grid, self.ev_time, self.ev_kind,
-                      self.ev_partner, self.ev_pcount, self.tree, self.leaf_base, 0.0)
+                      self.ev_partner, self.ev_pcount, self.tree, self.qslot,
+                      self.leaf_base, 0.0)
 
     @property
     def step(self) -> int:
@@ -128,7 +135,8 @@ class Simulation:
             status = K.run_segment(
                 min(n_stop, self.segment_end), self.pos, self.vel, self.tloc, self.counts,
                 self.image, self.cell_of, self.head, self.nxt, self.prv, self.ev_time,
-                self.ev_kind, self.ev_partner, self.ev_pcount, self.tree, self.leaf_base,
+                self.ev_kind, self.ev_partner, self.ev_pcount, self.tree, self.qslot,
+                self.leaf_base,
                 self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
                 self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,
                 self.trace_disks, self.trace_vel, self.trace_unit, self.pairs)

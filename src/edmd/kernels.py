@@ -7,8 +7,9 @@ file would silently run the stale machine code.
 The algorithm (one predicted event per disk, as in Rapaport's and Smallenburg's codes):
 - each disk i holds its earliest predicted event (collision with j, wall hit, or crossing
   into a neighbouring cell) in ev_time/ev_kind/ev_partner;
-- a tournament tree over the disks gives the earliest event in O(1) and is updated in
-  O(log N) when a disk's event changes;
+- the event queue gives the earliest event in O(1) and is updated in O(log N) when a
+  disk's event changes: a tournament tree (default) or a binary heap, both ordered by
+  (time, disk index), so both pop exactly the same sequence of events;
 - a collision prediction stores the partner's collision counter; if the partner collided
   since, the event is stale and the disk re-predicts at that moment (any earlier event of
   it with a changed partner was found by that partner itself);
@@ -41,6 +42,12 @@ STALLED = 2  # too many consecutive events without time advancing (jammed or col
 NO_EVENTS = 3  # no disk will ever move into anything (e.g. all velocities zero)
 NO_PROGRESS = 4  # many events but no step (e.g. a single disk with count_walls off)
 
+# Event-queue designs (slot 4 of the grid array). Measured in bench.queue_comparison: the
+# tree is faster (its replay is branch-free; a heap's sift is not), so it is the default.
+TREE = 0
+HEAP = 1
+QUEUES = {"tree": TREE, "heap": HEAP}
+
 # Slots of the float64 "clock" array.
 C_TIME = 0  # current time, in the current velocity unit, since the last renormalisation
 C_ENERGY = 1  # running kinetic energy in the current unit
@@ -66,7 +73,7 @@ T_LAST_J = 7
 T_STALE = 8  # popped predictions whose partner had changed course (re-predicted)
 TALLY_SIZE = 9
 
-# Slots of the int64 "grid" array: ncx, ncy, periodic, count_walls.
+# Slots of the int64 "grid" array: ncx, ncy, periodic, count_walls, queue design.
 # Slots of the float64 "box" array: width, height, cell width, cell height, e, r.
 
 
@@ -213,30 +220,99 @@ def predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
 
 
 # --------------------------------------------------------------------- event queue
+# Both designs keep (event time, disk index) pairs in the rows of one float64 array `q`
+# (the index is exact as a float), ordered by time with ties to the lower index, so the
+# earliest event is always row 1 and both designs pop the same sequence.
+def queue_rows(n):
+    """Rows of `q`: a tournament tree over leaf_base >= n leaves (a heap uses rows 1..n)."""
+    return 2 * leaf_base_for(n)
+
+
+def leaf_base_for(n):
+    return 1 << max(1, (n - 1).bit_length())
+
+
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def tree_update(tree, ev_time, leaf_base, i):
-    """Replay the tournament from disk i's leaf to the root (ties go to the left)."""
-    node = (leaf_base + i) >> 1
-    while node >= 1:
-        a = tree[2 * node]
-        b = tree[2 * node + 1]
-        winner = a if ev_time[a] <= ev_time[b] else b
-        old = tree[node]
-        tree[node] = winner
-        # The rest of the path is unchanged if this match is, unless i's own time moved.
-        if winner == old and old != i:
-            break
+def earlier(ta, ia, tb, ib):
+    return (ta < tb) | ((ta == tb) & (ia < ib))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def tree_update(q, leaf_base, i, t):
+    """Tournament tree: disk i's leaf is row leaf_base + i, each node holds the winner of
+    its two children. Replay the matches from i's leaf to the root: each reads only the
+    sibling row (next to the path, no indirection) and compiles to branch-free selects."""
+    node = leaf_base + i
+    w = float(i)
+    q[node, 0] = t
+    q[node, 1] = w
+    while node > 1:
+        st = q[node ^ 1, 0]
+        sw = q[node ^ 1, 1]
+        sibling_wins = earlier(st, sw, t, w)
+        t = st if sibling_wins else t
+        w = sw if sibling_wins else w
         node >>= 1
+        q[node, 0] = t
+        q[node, 1] = w
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def heap_place(q, qslot, s, t, w):
+    q[s, 0] = t
+    q[s, 1] = w
+    qslot[int(w)] = s
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def heap_update(q, qslot, i, t):
+    """Binary heap in rows 1..n (children of row s: 2s and 2s + 1); disk i sits in row
+    qslot[i]. Move its entry up if its time fell, else down."""
+    n = qslot.shape[0]
+    s = qslot[i]
+    w = float(i)
+    if earlier(t, w, q[s, 0], w):
+        while s > 1 and earlier(t, w, q[s >> 1, 0], q[s >> 1, 1]):
+            heap_place(q, qslot, s, q[s >> 1, 0], q[s >> 1, 1])
+            s >>= 1
+    else:
+        while 2 * s <= n:
+            c = 2 * s
+            if c < n and earlier(q[c + 1, 0], q[c + 1, 1], q[c, 0], q[c, 1]):
+                c += 1
+            if not earlier(q[c, 0], q[c, 1], t, w):
+                break
+            heap_place(q, qslot, s, q[c, 0], q[c, 1])
+            s = c
+    heap_place(q, qslot, s, t, w)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def queue_update(q, qslot, leaf_base, queue, i, t):
+    """Disk i's next event is now at time t."""
+    if queue == TREE:
+        tree_update(q, leaf_base, i, t)
+    else:
+        heap_update(q, qslot, i, t)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def tree_build(tree, ev_time, leaf_base, n):
-    for k in range(leaf_base):
-        tree[leaf_base + k] = k if k < n else n  # padding leaves point at the sentinel
-    for node in range(leaf_base - 1, 0, -1):
-        a = tree[2 * node]
-        b = tree[2 * node + 1]
-        tree[node] = a if ev_time[a] <= ev_time[b] else b
+def queue_build(q, qslot, leaf_base, queue, ev_time, n):
+    if queue == TREE:
+        for k in range(leaf_base):
+            q[leaf_base + k, 0] = ev_time[k] if k < n else np.inf  # padding never wins
+            q[leaf_base + k, 1] = k
+        for node in range(leaf_base - 1, 0, -1):
+            a = 2 * node
+            c = a + 1 if earlier(q[a + 1, 0], q[a + 1, 1], q[a, 0], q[a, 1]) else a
+            q[node, 0] = q[c, 0]
+            q[node, 1] = q[c, 1]
+    else:
+        q[0, 0] = -np.inf  # unused
+        for k in range(n):
+            heap_place(q, qslot, k + 1, ev_time[k], k)
+        for s in range(n // 2, 0, -1):  # Floyd's heapify: sift each parent down
+            heap_update(q, qslot, int(q[s, 1]), q[s, 0])
 
 
 # --------------------------------------------------------------------- cell grid
@@ -307,13 +383,12 @@ def renormalise(pos, vel, tloc, clock, target_energy):
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def predict_all(pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                ev_time, ev_kind, ev_partner, ev_pcount, tree, leaf_base, t):
+                ev_time, ev_kind, ev_partner, ev_pcount, q, qslot, leaf_base, t):
     n = pos.shape[0]
     for i in range(n):
         predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
                 ev_time, ev_kind, ev_partner, ev_pcount)
-    ev_time[n] = np.inf
-    tree_build(tree, ev_time, leaf_base, n)
+    queue_build(q, qslot, leaf_base, grid[4], ev_time, n)
 
 
 # --------------------------------------------------------------------- observers
@@ -323,10 +398,9 @@ def observe(step, t, pos, vel, tloc, image, box, clock, obs,
     """Record what was asked for at this step. obs = [log stride, snapshot every, start,
     trace every, start]; 0 disables. Recording never changes the state (positions are
     extrapolated into the output), so observers cannot perturb a trajectory."""
-    log_energy = math.log(clock[C_ENERGY]) + 2.0 * clock[C_LOG_UNIT]
     stride = obs[0]
     if stride > 0 and step % stride == 0:
-        log_e[step // stride] = log_energy
+        log_e[step // stride] = math.log(clock[C_ENERGY]) + 2.0 * clock[C_LOG_UNIT]
     every = obs[1]
     if every > 0 and step >= obs[2] and (step - obs[2]) % every == 0:
         k = (step - obs[2]) // every
@@ -339,7 +413,7 @@ def observe(step, t, pos, vel, tloc, image, box, clock, obs,
                 snap_vel[k, i, 0] = vel[i, 0]
                 snap_vel[k, i, 1] = vel[i, 1]
             snap_unit[k] = clock[C_LOG_UNIT]
-            snap_log_e[k] = log_energy
+            snap_log_e[k] = math.log(clock[C_ENERGY]) + 2.0 * clock[C_LOG_UNIT]
     every = obs[3]
     if every > 0 and step >= obs[4] and (step - obs[4]) % every == 0:
         k = (step - obs[4]) // every
@@ -353,17 +427,17 @@ def observe(step, t, pos, vel, tloc, image, box, clock, obs,
 # --------------------------------------------------------------------- the event loop
 @njit(cache=True, error_model="numpy", _nrt=False)
 def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
-                ev_time, ev_kind, ev_partner, ev_pcount, tree, leaf_base,
+                ev_time, ev_kind, ev_partner, ev_pcount, q, qslot, leaf_base,
                 box, grid, clock, tally, obs, log_e, snap_pos, snap_vel, snap_unit,
                 snap_log_e, trace_disks, trace_vel, trace_unit, pairs):
     """Process events until tally[T_STEP] == n_stop, or an early stop (see status codes).
 
     Pop the earliest event, bring the disks involved to now, apply the rule, predict
-    their next events, replay the tournament. Nothing else happens per event.
+    their next events, update the queue. Nothing else happens per event.
     """
     width, height = box[0], box[1]
     e, r = box[4], box[5]
-    ncx, ncy, periodic, count_walls = grid[0], grid[1], grid[2], grid[3]
+    ncx, ncy, periodic, count_walls, queue = grid[0], grid[1], grid[2], grid[3], grid[4]
     n = pos.shape[0]
     zero_streak = 0
     stall_limit = 1000 + 10 * n
@@ -371,8 +445,8 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
     idle_limit = 1000000 + 1000 * n
     t = clock[C_TIME]
     while True:
-        i = tree[1]
-        t_event = ev_time[i]
+        t_event = q[1, 0]
+        i = int(q[1, 1])
         if t_event == np.inf:
             clock[C_TIME] = t
             return NO_EVENTS
@@ -388,7 +462,7 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
                 tloc[i] = t_event
                 predict(i, t_event, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
                         ev_time, ev_kind, ev_partner, ev_pcount)
-                tree_update(tree, ev_time, leaf_base, i)
+                queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
                 continue
         if t_event == t:
             zero_streak += 1
@@ -443,8 +517,8 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
                     ev_time, ev_kind, ev_partner, ev_pcount)
             predict(j, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
                     ev_time, ev_kind, ev_partner, ev_pcount)
-            tree_update(tree, ev_time, leaf_base, i)
-            tree_update(tree, ev_time, leaf_base, j)
+            queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
+            queue_update(q, qslot, leaf_base, queue, j, ev_time[j])
         elif kind == WALL:
             side = ev_partner[i]
             axis = 0 if side <= RIGHT else 1
@@ -458,7 +532,7 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
                 stepped = True
             predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
                     ev_time, ev_kind, ev_partner, ev_pcount)
-            tree_update(tree, ev_time, leaf_base, i)
+            queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
         else:
             side = ev_partner[i]
             c = cell_of[i]
@@ -493,7 +567,7 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
             tally[T_CELL] += 1
             predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
                     ev_time, ev_kind, ev_partner, ev_pcount)
-            tree_update(tree, ev_time, leaf_base, i)
+            queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
 
         if stepped:
             idle_events = 0

@@ -1,0 +1,74 @@
+"""The benchmark functions at tiny sizes: rows have the documented keys and sane values;
+the two event-queue designs give bit-identical runs."""
+
+import math
+
+import numpy as np
+import pytest
+
+from edmd import bench, geometry, simulate
+from edmd.engine import Simulation
+from edmd.model import RunSpec
+from reference_engine import brute_force
+
+THROUGHPUT_KEYS = {"N", "area_fraction", "phi", "queue", "collisions", "kernel_seconds",
+                   "cpu_seconds", "collisions_per_second", "collisions_per_cpu_second",
+                   "events_per_collision", "stale_per_collision", "array_mb", "peak_rss_mb"}
+
+
+def test_lattice_phi_matches_the_paper():
+    assert bench.lattice_phi(16, 16, 0.72) == pytest.approx(1.1, rel=1e-3)
+    spec = bench.lattice_spec(256, 0.39, 10)
+    w, h = geometry.box_size(spec)
+    assert math.isclose(geometry.area_fraction(256, w, h), 0.39, rel_tol=1e-12)
+
+
+def test_engine_throughput_rows(tmp_path):
+    rows = bench.engine_throughput(n_values=(64, 256), area_fractions=(0.39, 0.72),
+                                   collisions_per_disk=20, warmup_per_disk=2)
+    assert len(rows) == 4
+    for row in rows:
+        assert THROUGHPUT_KEYS <= set(row)
+        assert row["collisions"] >= 20 * row["N"]
+        assert row["collisions_per_second"] > 0 and row["collisions_per_cpu_second"] > 0
+        assert row["events_per_collision"] >= 1 and 0 <= row["stale_per_collision"] < 5
+        assert row["array_mb"] > 0 and row["peak_rss_mb"] > row["array_mb"]
+    assert {(r["N"], round(r["area_fraction"], 2)) for r in rows} == {
+        (64, 0.39), (64, 0.72), (256, 0.39), (256, 0.72)}
+    bench.write_rows(rows, tmp_path / "engine.csv")
+    assert (tmp_path / "engine.csv").read_text().count("\n") == 5
+
+
+def test_brute_force_throughput_row():
+    row = bench.brute_force_throughput(brute_force, n=64, collisions=30,
+                                       engine_collisions_per_disk=50)
+    assert row["engine"] == "brute_force" and row["collisions"] == 30
+    assert row["collisions_per_second"] > 0 and row["speedup"] > 1
+
+
+def test_queue_comparison_rows_and_identical_runs():
+    rows = bench.queue_comparison(n_values=(64,), collisions_per_disk=20, repeats=1)
+    assert [r["queue"] for r in rows] == ["tree", "heap"]
+    assert rows[0]["final_positions_sha1"] == rows[1]["final_positions_sha1"]
+    assert rows[0]["relative_to_tree"] == 1.0 and rows[1]["relative_to_tree"] > 0
+
+
+def test_heap_and_tree_pop_the_same_events():
+    """Both queues order events by (time, disk index): identical pair sequences, also
+    across renormalisations and with periodic boundaries."""
+    for spec in (RunSpec(geometry="tight", phi=1.1, collisions=3000, record_pairs=True,
+                         segment_collisions=700),
+                 RunSpec(geometry="random", n_disks=100, area_fraction=0.3,
+                         boundary="periodic", collisions=3000, record_pairs=True)):
+        runs = []
+        for queue in ("tree", "heap"):
+            pos, vel, w, h = geometry.initial_state(spec)
+            sim = Simulation(spec, pos, vel, w, h, queue=queue)
+            sim.start()
+            sim.run_to(spec.collisions)
+            runs.append((sim.pairs.copy(), sim.positions_now()))
+        np.testing.assert_array_equal(runs[0][0], runs[1][0])
+        np.testing.assert_array_equal(runs[0][1], runs[1][1])
+    # The default engine path (simulate) uses the tree.
+    assert simulate(RunSpec(geometry="tight", phi=1.1, collisions=10)).counters[
+        "disk_collisions"] == 10
