@@ -36,7 +36,8 @@ class Simulation:
             raise SpecError("boundary = 'periodic' needs a box at least 6 disk radii wide "
                             f"and high (got {width:.4g} x {height:.4g})")
         self.box = np.array([width, height, width / ncx, height / ncy,
-                             spec.tangential_restitution, spec.normal_restitution])
+                             spec.tangential_restitution, spec.normal_restitution,
+                             spec.tc_duration])
         if queue not in K.QUEUES:
             raise ValueError(f"queue = {queue!r}: must be one of {', '.join(K.QUEUES)}")
         self.queue = queue  # event-queue design (kernels.py); both give identical runs
@@ -45,6 +46,7 @@ class Simulation:
         self.pos = np.array(positions, np.float64, copy=True)
         self.vel = np.array(velocities, np.float64, copy=True)
         self.tloc = np.zeros(n)
+        self.tlast = np.full(n, -np.inf)  # time of each disk's last disk-disk collision
         self.counts = np.zeros(n, np.int64)
         self.image = np.zeros((n, 2), np.int64)
         self.cell_of = np.zeros(n, np.int64)
@@ -100,11 +102,13 @@ class Simulation:
         if not np.any(self.vel):
             raise SimulationError("all velocities are zero: nothing would ever happen")
         K.grid_build(self.pos, self.box, self.grid, self.cell_of, self.head, self.nxt, self.prv)
-        K.renormalise(self.pos, self.vel, self.tloc, self.clock, self.target_energy)
+        K.renormalise(self.pos, self.vel, self.tloc, self.tlast, self.clock,
+                      self.target_energy)
         self._observe_now()
 
     def renormalise(self):
-        K.renormalise(self.pos, self.vel, self.tloc, self.clock, self.target_energy)
+        K.renormalise(self.pos, self.vel, self.tloc, self.tlast, self.clock,
+                      self.target_energy)
         self.tally[K.T_RENORM] += 1
         self.queue_ready = False
 
@@ -133,7 +137,8 @@ class Simulation:
                 self.queue_ready = True
             t0 = time.perf_counter()
             status = K.run_segment(
-                min(n_stop, self.segment_end), self.pos, self.vel, self.tloc, self.counts,
+                min(n_stop, self.segment_end), self.pos, self.vel, self.tloc, self.tlast,
+                self.counts,
                 self.image, self.cell_of, self.head, self.nxt, self.prv, self.ev_time,
                 self.ev_kind, self.ev_partner, self.ev_pcount, self.tree, self.qslot,
                 self.leaf_base,

@@ -58,8 +58,14 @@ C_ELAPSED = 5  # physical time elapsed before this segment, current unit
 C_WALL_IMPULSE = 6  # 4 slots: left, right, bottom, top
 C_LOG_STOP_ENERGY = 10  # E below this (current unit) ends the segment with LOG_DROP
 C_RESUM_BELOW = 11  # E below this: re-sum E from the velocities (see run_segment)
-CLOCK_SIZE = 12
+C_STALL_FROM = 12  # the stall and idle detectors' state, kept across kernel calls
+C_STALL_SPAN = 13
+C_STALL_EVENTS = 14
+C_IDLE_EVENTS = 15
+CLOCK_SIZE = 16
 RESUM_FACTOR = math.exp(-1.0)
+IDLE_LEAK = 10000
+STALL_SPAN = 1e-12
 
 # Slots of the int64 "tally" array.
 T_STEP = 0  # n_col: disk-disk collisions (plus wall hits if count_walls)
@@ -348,7 +354,7 @@ def grid_build(pos, box, grid, cell_of, head, nxt, prv):
 
 # --------------------------------------------------------------------- renormalisation
 @njit(cache=True, error_model="numpy", _nrt=False)
-def renormalise(pos, vel, tloc, clock, target_energy):
+def renormalise(pos, vel, tloc, tlast, clock, target_energy):
     """Bring every disk to now, restart the clock at 0 and rescale velocities.
 
     The scale factor is a power of two, so rescaling is exact and the event sequence is
@@ -370,11 +376,15 @@ def renormalise(pos, vel, tloc, clock, target_energy):
     for i in range(vel.shape[0]):
         vel[i, 0] *= scale
         vel[i, 1] *= scale
+    for i in range(tlast.shape[0]):
+        tlast[i] = (tlast[i] - t) / scale  # -inf (never collided) stays -inf
     clock[C_ELAPSED] = (clock[C_ELAPSED] + t) / scale
     clock[C_VIRIAL] *= scale
     for k in range(4):
         clock[C_WALL_IMPULSE + k] *= scale
     clock[C_TIME] = 0.0
+    clock[C_STALL_FROM] = (clock[C_STALL_FROM] - t) / scale
+    clock[C_STALL_SPAN] /= scale
     clock[C_ENERGY] = energy * scale * scale
     clock[C_ENERGY_COMP] = 0.0
     clock[C_RESUM_BELOW] = clock[C_ENERGY] * RESUM_FACTOR
@@ -425,8 +435,18 @@ def observe(step, t, pos, vel, tloc, image, box, clock, obs,
 
 
 # --------------------------------------------------------------------- the event loop
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
+    """Keep the detectors' state across calls, so progress stops cannot hide a stall."""
+    clock[C_STALL_FROM] = stall_from
+    clock[C_STALL_SPAN] = stall_span
+    clock[C_STALL_EVENTS] = stall_events
+    clock[C_IDLE_EVENTS] = idle_events
+
+
+
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
+def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt, prv,
                 ev_time, ev_kind, ev_partner, ev_pcount, q, qslot, leaf_base,
                 box, grid, clock, tally, obs, log_e, snap_pos, snap_vel, snap_unit,
                 snap_log_e, trace_disks, trace_vel, trace_unit, pairs):
@@ -436,18 +456,25 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
     their next events, update the queue. Nothing else happens per event.
     """
     width, height = box[0], box[1]
-    e, r = box[4], box[5]
+    e, r, tc = box[4], box[5], box[6]
     ncx, ncy, periodic, count_walls, queue = grid[0], grid[1], grid[2], grid[3], grid[4]
     n = pos.shape[0]
-    zero_streak = 0
+    # Stall detector: more than stall_limit events within STALL_SPAN (in units of a/v_rms)
+    # means time has stopped (a jammed packing or inelastic collapse).
+    stall_from = clock[C_STALL_FROM]
+    stall_span = clock[C_STALL_SPAN]
+    stall_events = int(clock[C_STALL_EVENTS])
     stall_limit = 1000 + 10 * n
-    idle_events = 0
+    # Leaky bucket of events that are not steps: it trips when a run averages more than
+    # IDLE_LEAK such events per step for long (a lone disk, or streams that never meet).
+    idle_events = int(clock[C_IDLE_EVENTS])
     idle_limit = 1000000 + 1000 * n
     t = clock[C_TIME]
     while True:
         t_event = q[1, 0]
         i = int(q[1, 1])
         if t_event == np.inf:
+            save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
             clock[C_TIME] = t
             return NO_EVENTS
         kind = ev_kind[i]
@@ -464,13 +491,16 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
                         ev_time, ev_kind, ev_partner, ev_pcount)
                 queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
                 continue
-        if t_event == t:
-            zero_streak += 1
-            if zero_streak > stall_limit:
+        if t_event - stall_from <= stall_span:
+            stall_events += 1
+            if stall_events > stall_limit:
+                save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
                 clock[C_TIME] = t
                 return STALLED
         else:
-            zero_streak = 0
+            stall_from = t_event
+            stall_span = STALL_SPAN * math.sqrt(n / (2.0 * clock[C_ENERGY]))
+            stall_events = 0
         t = t_event
         tally[T_EVENTS] += 1
         tally[T_LAST_I] = i
@@ -498,7 +528,17 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
                 elif dy < -0.5 * height:
                     dy += height
             dist = math.sqrt(dx * dx + dy * dy)
-            loss, gn = collide(vel, i, j, dx / dist, dy / dist, e, r)
+            r_now = r
+            if tc > 0.0 and r < 1.0:
+                # TC model (Luding & McNamara 1998): a disk that collided less than tc ago
+                # collides elastically in the normal direction, which stops inelastic
+                # collapse. tc is in units of a / v_rms of the current state.
+                tc_now = tc * math.sqrt(n / (2.0 * clock[C_ENERGY]))
+                if t - tlast[i] < tc_now or t - tlast[j] < tc_now:
+                    r_now = 1.0
+            tlast[i] = t
+            tlast[j] = t
+            loss, gn = collide(vel, i, j, dx / dist, dy / dist, e, r_now)
             counts[i] += 1
             counts[j] += 1
             # Kahan-compensated running energy: no drift within a segment.
@@ -506,7 +546,7 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
             total = clock[C_ENERGY] + y
             clock[C_ENERGY_COMP] = (total - clock[C_ENERGY]) - y
             clock[C_ENERGY] = total
-            clock[C_VIRIAL] += 2.0 * 0.5 * (1.0 + r) * abs(gn)
+            clock[C_VIRIAL] += 2.0 * 0.5 * (1.0 + r_now) * abs(gn)
             if pairs.shape[0] > 0 and tally[T_DISK] < pairs.shape[0]:
                 pairs[tally[T_DISK], 0] = min(i, j)
                 pairs[tally[T_DISK], 1] = max(i, j)
@@ -570,7 +610,7 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
             queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
 
         if stepped:
-            idle_events = 0
+            idle_events = max(0, idle_events - IDLE_LEAK)
             step = tally[T_STEP]
             if clock[C_ENERGY] < clock[C_RESUM_BELOW]:
                 # E_running = E_0 - sum(losses) carries an absolute error ~ 1e-16 E_0, so
@@ -585,13 +625,16 @@ def run_segment(n_stop, pos, vel, tloc, counts, image, cell_of, head, nxt, prv,
             observe(step, t, pos, vel, tloc, image, box, clock, obs, log_e, snap_pos,
                     snap_vel, snap_unit, snap_log_e, trace_disks, trace_vel, trace_unit)
             if step >= n_stop:
+                save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
                 clock[C_TIME] = t
                 return DONE
             if clock[C_ENERGY] < clock[C_LOG_STOP_ENERGY]:
+                save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
                 clock[C_TIME] = t
                 return LOG_DROP
         else:
             idle_events += 1
             if idle_events > idle_limit:
+                save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
                 clock[C_TIME] = t
                 return NO_PROGRESS

@@ -34,6 +34,9 @@ class RunSpec:
     # Collision rule (MODEL.md "Particles and collisions").
     tangential_restitution: float = 0.5  # e
     normal_restitution: float = 1.0  # r
+    # TC model against inelastic collapse (r < 1 only): a disk that collided less than
+    # tc_duration ago (in units of a / v_rms) collides elastically. 0 = off.
+    tc_duration: float = 0.0
     # Time: n_col counts disk-disk collisions, and wall hits too when count_walls.
     collisions: int = 12800
     count_walls: bool = False
@@ -88,6 +91,8 @@ class RunSpec:
             value = getattr(self, key)
             if not (isinstance(value, (int, float)) and 0.0 <= value <= 1.0):
                 fail(key, "a number in [0, 1]")
+        if not (isinstance(self.tc_duration, (int, float)) and 0.0 <= self.tc_duration < 1e3):
+            fail("tc_duration", "a number in [0, 1000) (units of a / v_rms; 0 = off)")
         if self.normal_restitution == 0.0:
             fail("normal_restitution", "in (0, 1]: r = 0 leaves touching disks stuck forever")
         for key in ("collisions", "lx", "ly", "n_disks"):
