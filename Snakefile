@@ -20,6 +20,7 @@ include: "workflow/rules/claims.smk"
 include: "workflow/rules/notebooks.smk"
 include: "workflow/rules/benchmarks.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/pipeline_timing.smk"
 
 
 rule all:

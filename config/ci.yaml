@@ -4,8 +4,8 @@
 seeds_per_job: 4
 
 readings:
-  tight: {paper: paper_tight, control: elastic_tight}
-  literal: {paper: paper_literal, control: elastic_literal}
+  tight: {paper: paper_tight, control: elastic_tight, stationary: stationary_tight}
+  literal: {paper: paper_literal, control: elastic_literal, stationary: stationary_literal}
 
 scenes:
   paper_tight:
@@ -29,6 +29,34 @@ scenes:
     ly: 8
     seeds: 4
     transient: 1280
+    collisions: 2560
+    observables:
+      energy: {stride: 1}
+      snapshots: {every: 64}
+      traces: {every: 4, disks: 8}
+  # The paper's runs after a longer transient (20480 collisions, ~5 relaxation times of eps
+  # in the tight box): eps is stationary there. The claims table repeats the claims.
+  stationary_tight:
+    geometry: tight
+    phi: 1.1
+    tangential_restitution: 0.5
+    lx: 8
+    ly: 8
+    seeds: 4
+    transient: 20480
+    collisions: 2560
+    observables:
+      energy: {stride: 1}
+      snapshots: {every: 64}
+      traces: {every: 4, disks: 8}
+  stationary_literal:
+    geometry: literal
+    phi: 1.1
+    tangential_restitution: 0.5
+    lx: 8
+    ly: 8
+    seeds: 4
+    transient: 20480
     collisions: 2560
     observables:
       energy: {stride: 1}

@@ -6,8 +6,8 @@ seeds_per_job: 10
 
 # The paper's box height has two readings (MODEL.md): both are run and shown.
 readings:
-  tight: {paper: paper_tight, control: elastic_tight}
-  literal: {paper: paper_literal, control: elastic_literal}
+  tight: {paper: paper_tight, control: elastic_tight, stationary: stationary_tight}
+  literal: {paper: paper_literal, control: elastic_literal, stationary: stationary_literal}
 
 scenes:
   paper_tight:
@@ -33,6 +33,36 @@ scenes:
     ly: 16
     seeds: 10
     transient: 5120
+    collisions: 10240
+    observables:
+      energy: {stride: 1}
+      snapshots: {every: 256}
+      traces: {every: 8, disks: 16}
+  # The paper's runs after a longer transient (81920 collisions, ~5 relaxation times of eps
+  # in the tight box): eps is stationary there. The claims table repeats the claims.
+  stationary_tight:
+    geometry: tight
+    phi: 1.1
+    tangential_restitution: 0.5
+    normal_restitution: 1.0
+    lx: 16
+    ly: 16
+    seeds: 10
+    transient: 81920
+    collisions: 10240
+    observables:
+      energy: {stride: 1}
+      snapshots: {every: 256}
+      traces: {every: 8, disks: 16}
+  stationary_literal:
+    geometry: literal
+    phi: 1.1
+    tangential_restitution: 0.5
+    normal_restitution: 1.0
+    lx: 16
+    ly: 16
+    seeds: 10
+    transient: 81920
     collisions: 10240
     observables:
       energy: {stride: 1}
@@ -81,7 +111,7 @@ figures:
 
 claims:
   sigmas: 2.0
-  fit_quality_min: 0.99
   eps_drift_max: 0.2
   slope_tolerance: 0.3
   tau_tolerance: 0.2
+  slow_weight_max: 0.1

@@ -404,3 +404,105 @@ def test_billiard_trajectory_laws(phi):
         assert set(np.unique(traj.obstacles)) == set(range(6))
     with pytest.raises(ValueError):
         billiard.billiard_trajectory(phi, [2 * phi - 1.0, 0.0], [1.0, 0.0], 5)
+
+
+# ---------------------------------------------------------------- added: components, eddies,
+# single-disk time scales, drift-aware null
+
+
+def test_per_snapshot_normalisation_of_anisotropic_velocities():
+    # <v_x^2> / <v_y^2> = 0.5 (the literal box): "each" gives v_x unit variance, "joint" not.
+    rng = np.random.default_rng(21)
+    v = rng.standard_normal((40, 256, 2)) * [np.sqrt(0.5), 1.0]
+    v *= np.exp(rng.uniform(-1, 1, 40))[:, None, None]
+    each = pdf.per_snapshot_normalised(v)
+    assert np.allclose(np.mean(each**2, axis=1), 1.0)  # every snapshot, every component
+    joint = pdf.per_snapshot_normalised(v, components="joint")
+    assert np.allclose(np.mean(joint**2, axis=(1, 2)), 1.0)
+    assert abs(np.mean(joint[..., 0] ** 2) - 2.0 / 3.0) < 0.02  # 0.5 / ((0.5 + 1) / 2)
+    g, se = pdf.excess_kurtosis(each[..., 0])
+    assert abs(g) < 3 * se
+    with pytest.raises(ValueError):
+        pdf.per_snapshot_normalised(v, components="x")
+
+
+def test_energy_normalised_velocities_remove_the_global_energy():
+    rng = np.random.default_rng(22)
+    M, N = 50, 64
+    v = rng.standard_normal((M, N, 2))
+    log_unit = rng.uniform(-50, 0, M)
+    log_E = np.log(0.5 * np.sum(v**2, axis=(1, 2))) + 2 * log_unit
+    u = scaled.energy_normalised_velocities(v, log_unit, log_E, N)
+    assert np.allclose(np.mean(u**2, axis=(1, 2)), 1.0)  # <u_c^2> = 1 at every time
+    # Independent of the global scale: multiplying E by any factor leaves u unchanged.
+    u2 = scaled.energy_normalised_velocities(v, log_unit + 3.0, log_E + 6.0, N)
+    assert np.allclose(u, u2)
+
+
+def test_two_timescale_fit_recovers_a_slow_component_and_rejects_a_spurious_one():
+    t = np.arange(0, 3000, 8.0)
+    c = 0.6 * np.exp(-t / 90.0) + 0.4 * np.exp(-t / 1100.0)
+    fit = lorentzian.two_timescale_fit(t, c)
+    assert np.isclose(fit["tau_fast"], 90.0, rtol=1e-3)
+    assert np.isclose(fit["tau_slow"], 1100.0, rtol=1e-3)
+    assert np.isclose(fit["slow_weight"], 0.4, rtol=1e-3)
+    single = lorentzian.two_timescale_fit(t, np.exp(-t / 100.0))
+    assert single["slow_weight"] < 1e-3 and np.isclose(single["tau_fast"], 100.0, rtol=1e-3)
+    # AR(1) data: a single time scale, no slow weight beyond the noise.
+    rng = np.random.default_rng(23)
+    lags, acf = lorentzian.autocorrelation(ar1(rng, 20.0, 2**14, 8).T, max_lag=150)
+    assert lorentzian.two_timescale_fit(lags, acf.mean(axis=0))["slow_weight"] < 0.05
+
+
+def test_windowed_shuffled_null_keeps_each_windows_rate():
+    rng = np.random.default_rng(24)
+    n = np.arange(8000)
+    steps = np.where(n < 4000, -2e-3, -1e-3) + 0.01 * rng.standard_normal(n.size)
+    log_E = np.concatenate(([0.0], np.cumsum(steps)))
+    null = spectra.windowed_shuffled_increment_null(log_E, 1000, rng)
+    _, eps_data = dissipation.windowed_dissipation_rates(log_E, 1000)
+    _, eps_null = dissipation.windowed_dissipation_rates(null, 1000)
+    assert np.allclose(eps_data, eps_null)  # the drift of eps is kept
+    assert not np.allclose(np.diff(null), np.diff(log_E))  # the order inside is not
+    full = spectra.windowed_shuffled_increment_null(log_E, 10**6, rng)
+    assert np.allclose(np.sort(np.diff(full)), np.sort(steps))
+
+
+def cellular_flow(p, kx, ky):
+    """Stream function sin(kx pi x / W) sin(ky pi y / H): kx x ky counter-rotating eddies."""
+    x, y = p[:, 0] / W, p[:, 1] / H
+    ax, ay = kx * np.pi, ky * np.pi
+    return np.column_stack([np.sin(ax * x) * np.cos(ay * y) * ay / H * W,
+                            -np.cos(ax * x) * np.sin(ay * y) * ax])
+
+
+def test_coherence_of_known_fields():
+    rng = np.random.default_rng(25)
+    p = rng.uniform(0, 1, (256, 2)) * [W, H]
+    assert np.isclose(displacement.coherence(p, np.tile([1.0, 2.0], (256, 1)), W, H, 4), 1.0)
+    noise = displacement.shuffled_null(
+        lambda q, u: displacement.coherence(q, u, W, H, 4), p, rng.standard_normal((256, 2)),
+        rng, 50)
+    assert abs(noise["ratio"] - 1.0) < 0.1  # ~ 1 / (disks per cell) for data and null alike
+
+
+@pytest.mark.parametrize("field, level", [("box", 0), ("four", 1)])
+def test_vortex_number_finds_one_big_eddy_and_several_small_ones(field, level):
+    rng = np.random.default_rng(26)
+    p = rng.uniform(0, 1, (256, 2)) * [W, H]
+    u = rotation(p) if field == "box" else cellular_flow(p, 2, 2)
+    u = u / np.sqrt(np.mean(np.sum(u**2, axis=1)))
+    noisy = u + 2.0 * rng.standard_normal(u.shape)  # eddy carries 1/5 of <|dx|^2>
+    vn = displacement.vortex_number(p, noisy, W, H, rng, n_shuffles=60)
+    assert vn["level"] == level and vn["z_score"] > 5 and vn["p_value"] < 0.05
+    assert vn["number"] > 5 * vn["null_mean"]
+
+
+def test_vortex_number_ignores_noise_and_drift():
+    rng = np.random.default_rng(27)
+    p = rng.uniform(0, 1, (256, 2)) * [W, H]
+    for u in (rng.standard_normal((256, 2)), 0.3 + rng.standard_normal((256, 2))):
+        vn = displacement.vortex_number(p, u, W, H, rng, n_shuffles=60)
+        assert abs(vn["number"] - vn["null_mean"]) < 4 * vn["null_std"]
+    shear = np.column_stack([p[:, 1] - H / 2, np.zeros(256)])  # simple shear: half rotation
+    assert displacement.vortex_number(p, shear, W, H, rng, 30)["z_score"] > 5

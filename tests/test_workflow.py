@@ -87,62 +87,8 @@ def test_both_geometry_readings_have_an_elastic_control():
 
 
 # ----------------------------------------------------------------- verdict rules
-@pytest.fixture(scope="module")
-def claims():
-    spec = importlib.util.spec_from_file_location("claims", ROOT / "workflow/scripts/claims.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-def test_slope_verdict(claims):
-    assert claims.verdict_slope(-2.05, 0.05, -2, 0.3, 2) == claims.REPRODUCED
-    assert claims.verdict_slope(-1.0, 0.05, -2, 0.3, 2) == claims.NOT_REPRODUCED
-    # An error bar wider than the tolerance cannot confirm "close to -2".
-    assert claims.verdict_slope(-2.0, 0.5, -2, 0.3, 2) == claims.INCONCLUSIVE
-    assert claims.verdict_slope(float("nan"), 0.1, -2, 0.3, 2) == claims.INCONCLUSIVE
-
-
-def test_non_gaussian_verdict(claims):
-    assert claims.verdict_non_gaussian(1.5, 0.3, 0.01, 0.02, 2) == claims.REPRODUCED
-    assert claims.verdict_non_gaussian(0.02, 0.02, 0.0, 0.02, 2) == claims.NOT_REPRODUCED
-    assert claims.verdict_non_gaussian(0.3, 0.4, 0.0, 0.02, 2) == claims.INCONCLUSIVE
-
-
-def test_exponential_and_constant_rate_verdicts(claims):
-    assert claims.verdict_exponential(0.999, 0.99) == claims.REPRODUCED
-    assert claims.verdict_exponential(0.95, 0.99) == claims.NOT_REPRODUCED
-    assert claims.verdict_constant_rate(1e-3, 1e-5, 1e-3, 1e-5, 1.05e-3, 1e-5, 2, 0.2) == \
-        claims.REPRODUCED
-    assert claims.verdict_constant_rate(1e-3, 1e-5, 1.3e-3, 1e-5, 0.7e-3, 1e-5, 2, 0.2) == \
-        claims.NOT_REPRODUCED
-
-
-def test_eddy_and_lorentzian_verdicts(claims):
-    assert claims.verdict_eddies(3.0, 0.2, 1.0, 0.1, 2) == claims.REPRODUCED
-    assert claims.verdict_eddies(1.0, 0.2, 1.0, 0.1, 2) == claims.NOT_REPRODUCED
-    assert claims.verdict_eddies(3.0, 0.2, 3.1, 0.1, 2) == claims.INCONCLUSIVE
-    assert claims.verdict_same_tau(100, 3, 105, 3, 0.1, 0.1, 0.2, 2) == claims.REPRODUCED
-    assert claims.verdict_same_tau(100, 3, 200, 3, 0.1, 0.1, 0.2, 2) == claims.NOT_REPRODUCED
-    # A poor Lorentzian fit is not "Lorentzian", whatever tau says.
-    assert claims.verdict_same_tau(100, 3, 100, 3, 0.9, 0.1, 0.2, 2) == claims.NOT_REPRODUCED
-
-
-def test_claims_rows_cover_every_claim_for_both_readings(claims):
-    readings = {"tight": {"paper": "p", "control": "c"}}
-    d = {"p": dict(seeds=2.0, r_squared_min=0.999, eps=1e-3, eps_err=1e-5,
-                   eps_first_half=1e-3, eps_first_half_err=1e-5, eps_second_half=1e-3,
-                   eps_second_half_err=1e-5, eps_dilute_limit=1.46e-3)}
-    s = {"p": dict(slope=-2.0, slope_err=0.05, null_slope=-2.0, null_slope_err=0.02)}
-    pdf = {k: dict(kurtosis_normalised=v, kurtosis_normalised_err=0.05, kurtosis_pooled=v,
-                   kurtosis_pooled_err=0.05) for k, v in (("p", 1.0), ("c", 0.0))}
-    x = {k: dict(eddy_ratio=v, eddy_ratio_err=0.1, coherence_ratio=v,
-                 coherence_ratio_err=0.1) for k, v in (("p", 3.0), ("c", 1.0))}
-    lz = {k: dict(tau=100.0, tau_err=2.0, rms_log_residual=0.05) for k in ("p", "c")}
-    thresholds = dict(sigmas=2.0, fit_quality_min=0.99, eps_drift_max=0.2,
-                      slope_tolerance=0.3, tau_tolerance=0.2)
-    rows = claims.build_rows(readings, dict(dissipation=d, spectra=s, pdf=pdf,
-                                            displacement=x, lorentzian=lz), thresholds)
-    assert len(rows) == 7
-    verdicts = [r["verdict"] for r in rows]
-    assert verdicts.count(claims.REPRODUCED) == 6  # all but "differs from the null"
+# The verdict rules and the rows of the claims table live in src/edmd/claims.py and are
+# tested in tests/test_claims.py; here only that the rule's script uses them.
+def test_claims_script_uses_the_package_rules():
+    text = (ROOT / "workflow/scripts/claims.py").read_text()
+    assert "from edmd.claims import" in text and "def verdict_" not in text

@@ -15,7 +15,27 @@ class OneLineParser(argparse.ArgumentParser):
     """argparse prints usage plus an error; a bad value here gets one line and exit 2."""
 
     def error(self, message):
+        if message.startswith("unrecognized arguments: "):
+            message += _nearest_options(self, message.split(": ", 1)[1].split())
         self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _nearest_options(parser: argparse.ArgumentParser, words) -> str:
+    """' (did you mean --collisions?)' for a mistyped option, from every subcommand."""
+    import difflib
+
+    options = set(parser._option_string_actions)
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for sub in action.choices.values():
+                options.update(sub._option_string_actions)
+    hints = []
+    for word in words:
+        if word.startswith("--"):
+            near = difflib.get_close_matches(word.split("=")[0], sorted(options), n=1)
+            if near:
+                hints.append(f"{word.split('=')[0]}: did you mean {near[0]}?")
+    return f" ({'; '.join(hints)})" if hints else ""
 
 
 def _option(field: dataclasses.Field) -> str:
@@ -34,6 +54,8 @@ HELP = {
     "seed": "seed of the initial velocities (and random positions)",
     "tangential_restitution": "e, tangential restitution in [0, 1] (paper: 0.5)",
     "normal_restitution": "r, normal restitution in (0, 1] (paper: 1)",
+    "tc_duration": "TC model against inelastic collapse: a disk that collided less than "
+                   "this ago (units of a / v_rms) collides elastically (0: off)",
     "collisions": "run length in steps n_col",
     "count_walls": "count wall hits as time steps too (default: disk-disk collisions only)",
     "log_energy_stride": "record log E every this many steps (0: off)",
@@ -95,6 +117,10 @@ def cmd_simulate(args) -> int:
         spec = RunSpec.from_dict(values)
     except SpecError as err:
         print(f"edmd simulate: error: {_cli_message(err)}", file=sys.stderr)
+        return 2
+    if not args.checkpoint_every > 0:
+        print(f"edmd simulate: error: --checkpoint-every = {args.checkpoint_every:g}: must be "
+              "> 0 seconds", file=sys.stderr)
         return 2
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from .engine import SimulationError

@@ -15,6 +15,9 @@ rule dissipation:
         f"{LOGS}/analyse/dissipation.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=30,
+        mem_mb=4000,
     params:
         scenes=scene_infos(ENERGY_SCENES),
         windows=ANALYSIS["dissipation"]["windows"],
@@ -33,12 +36,16 @@ rule energy_spectrum:
         f"{LOGS}/analyse/energy_spectrum.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=30,
+        mem_mb=4000,
     params:
         scenes=scene_infos(SPECTRUM_SCENES),
         sample_every=ANALYSIS["spectrum"]["sample_every"],
         window=ANALYSIS["spectrum"]["window"],
         fit_bins=ANALYSIS["spectrum"]["fit_bins"],
         null_repeats=ANALYSIS["spectrum"]["null_repeats"],
+        null_windows=ANALYSIS["spectrum"]["null_windows"],
     script:
         "../scripts/energy_spectrum.py"
 
@@ -55,6 +62,9 @@ rule velocity_pdf:
         f"{LOGS}/analyse/velocity_pdf.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=30,
+        mem_mb=4000,
     params:
         scenes=scene_infos(SNAPSHOT_SCENES),
         bins=ANALYSIS["pdf"]["bins"],
@@ -76,11 +86,15 @@ rule displacement_field:
         f"{LOGS}/analyse/displacement_field.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=30,
+        mem_mb=4000,
     params:
         scenes=scene_infos(SNAPSHOT_SCENES),
         lag_snapshots=ANALYSIS["displacement"]["lag_snapshots"],
         grid=ANALYSIS["displacement"]["grid"],
         shuffles=ANALYSIS["displacement"]["shuffles"],
+        levels=ANALYSIS["displacement"]["levels"],
     script:
         "../scripts/displacement_field.py"
 
@@ -97,6 +111,9 @@ rule single_disk_spectrum:
         f"{LOGS}/analyse/single_disk_spectrum.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=30,
+        mem_mb=4000,
     params:
         scenes=scene_infos(TRACE_SCENES),
         segment=ANALYSIS["lorentzian"]["segment"],

@@ -1,20 +1,216 @@
-# Timings. Every simulate job writes a benchmark TSV (rule simulate); `snakemake benchmarks`
-# collects them into one table. Placeholder: the cold/warm full-rebuild timing of issue 3
-# (results/benchmarks/pipeline.csv) is still measured by hand, see the closing note.
+# Benchmarks (issue 4): `snakemake --cores 2 benchmarks` writes under results/benchmarks/ a CSV
+# and a figure (PDF, PNG) per item of "Run time against error", plus the stress runs.
+# The physics parameters come from each reading's paper scene in the config; the benchmark
+# sizes are below (the config schema has no benchmarks section).
+
+BENCH = "results/benchmarks"
+BENCH_CONFIG = dict(
+    estimators=dict(
+        seeds=48,
+        first_seed=1000,
+        lengths=[2560, 5120, 10240, 20480, 40960, 81920],
+        runs=[1, 2, 4, 8, 10, 16, 24],
+        subsets=200,
+        snapshot_every=256,
+        segment_points=1024,
+        paper_length=10240,
+        paper_runs=10,
+    ),
+    accuracy=dict(
+        seeds=8,
+        first_seed=1,
+        collisions=30000,
+        record_every=50,
+        brute_force_seeds=2,
+        brute_force_collisions=12000,
+        threshold=1e-6,
+        perturbation=1e-12,
+        fit_lo=1e-10,
+        fit_hi=1e-4,
+    ),
+    engine=dict(
+        n_values=[64, 256, 4096, 65536, 1_000_000],
+        area_fractions=[0.05, 0.2, 0.39, 0.55, 0.72],
+        queue_n=[256, 65536, 1_000_000],
+        queues=["tree", "heap"],
+        brute_force_collisions=300,
+    ),
+    stress=dict(
+        long=dict(collisions=100_000_000, chunks=100, budget_mb=1000, lx=None, ly=None),
+        large=dict(collisions=20_000_000, chunks=10, budget_mb=1500, lx=1000, ly=1000),
+    ),
+)
+BENCH_SRC = (
+    ENGINE_SRC
+    + package_files("accuracy.py", "analysis/*.py", "plots/__init__.py")
+    + package_files("plots/benchmarks.py", "plots/*.mplstyle")
+    + SCRIPT_HELPERS
+)
+
+
+# Per reading: the RunSpec fields of its paper scene and the scene's transient.
+BENCH_SCENES = {
+    reading: dict(
+        spec=run_spec(pair["paper"]), transient=SCENES[pair["paper"]]["transient"]
+    )
+    for reading, pair in READINGS.items()
+}
+# Stress runs: the paper scene of the tight reading (or the first), resized, observers off.
+STRESS_SCENE = READINGS.get("tight", next(iter(READINGS.values())))["paper"]
+STRESS_SPECS = {
+    kind: dict(
+        run_spec(STRESS_SCENE),
+        collisions=size["collisions"],
+        log_energy_stride=max(1, size["collisions"] // 10000),
+        snapshot_every=0,
+        snapshot_start=0,
+        trace_every=0,
+        trace_start=0,
+        trace_disks=[],
+        **({"lx": size["lx"], "ly": size["ly"]} if size["lx"] else {}),
+    )
+    for kind, size in BENCH_CONFIG["stress"].items()
+}
+
+
+rule bench_estimators:
+    input:
+        BENCH_SRC,
+    output:
+        table=f"{BENCH}/estimators.csv",
+        figure=multiext(f"{BENCH}/estimators", ".pdf", ".png"),
+    log:
+        f"{LOGS}/benchmarks/estimators.log",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    params:
+        **BENCH_CONFIG["estimators"],
+        scenes=BENCH_SCENES,
+        sample_every=ANALYSIS["spectrum"]["sample_every"],
+        window=ANALYSIS["spectrum"]["window"],
+        fit_bins=ANALYSIS["spectrum"]["fit_bins"],
+    script:
+        "../scripts/bench_estimators.py"
+
+
+rule bench_accuracy:
+    input:
+        BENCH_SRC,
+    output:
+        runs=f"{BENCH}/accuracy/{{reading}}_runs.csv",
+        records=f"{BENCH}/accuracy/{{reading}}_deviation.csv",
+    log:
+        f"{LOGS}/benchmarks/accuracy_{{reading}}.log",
+    wildcard_constraints:
+        reading="|".join(READINGS),
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    params:
+        **BENCH_CONFIG["accuracy"],
+        reading=lambda wildcards: wildcards.reading,
+        spec=lambda wildcards: BENCH_SCENES[wildcards.reading]["spec"],
+    script:
+        "../scripts/bench_accuracy.py"
+
+
+rule bench_accuracy_summary:
+    input:
+        runs=expand(f"{BENCH}/accuracy/{{reading}}_runs.csv", reading=READINGS),
+        records=expand(f"{BENCH}/accuracy/{{reading}}_deviation.csv", reading=READINGS),
+        code=PLOTS_SRC + package_files("plots/benchmarks.py"),
+    output:
+        table=f"{BENCH}/accuracy.csv",
+        figure=multiext(f"{BENCH}/accuracy", ".pdf", ".png"),
+    log:
+        f"{LOGS}/benchmarks/accuracy.log",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    script:
+        "../scripts/bench_accuracy_summary.py"
+
+
+rule bench_engine:
+    input:
+        BENCH_SRC + package_files("bench.py") + ["tests/reference_engine.py"],
+    output:
+        table=f"{BENCH}/engine.csv",
+        figure=multiext(f"{BENCH}/engine", ".pdf", ".png"),
+    log:
+        f"{LOGS}/benchmarks/engine.log",
+    conda:
+        "../envs/edmd.yaml"
+    threads: 1
+    resources:
+        runtime=60,
+        mem_mb=4000,
+    params:
+        **BENCH_CONFIG["engine"],
+    script:
+        "../scripts/bench_engine.py"
+
+
+rule bench_stress:
+    input:
+        BENCH_SRC,
+    output:
+        table=f"{BENCH}/stress_{{kind}}.csv",
+        summary=f"{BENCH}/stress_{{kind}}_summary.csv",
+        figure=multiext(f"{BENCH}/stress_{{kind}}", ".pdf", ".png"),
+    log:
+        f"{LOGS}/benchmarks/stress_{{kind}}.log",
+    wildcard_constraints:
+        kind="long|large",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        mem_mb=lambda wildcards: BENCH_CONFIG["stress"][wildcards.kind]["budget_mb"],
+        runtime=30,
+    params:
+        kind=lambda wildcards: wildcards.kind,
+        spec=lambda wildcards: STRESS_SPECS[wildcards.kind],
+        chunks=lambda wildcards: BENCH_CONFIG["stress"][wildcards.kind]["chunks"],
+        budget_mb=lambda wildcards: BENCH_CONFIG["stress"][wildcards.kind]["budget_mb"],
+    script:
+        "../scripts/bench_stress.py"
+
+
+# Every simulate job writes a benchmark TSV (rule simulate); rules that gain a `benchmark:`
+# directive under results/benchmarks/<rule>/ are picked up too.
+rule bench_rule_times:
+    input:
+        tsv=lambda wildcards: [
+            f"{BENCH}/simulate/{scene}/{batch_name(b)}.tsv"
+            for scene in SCENES
+            for b in seed_batches(scene)
+        ],
+        code=PLOTS_SRC + package_files("plots/benchmarks.py"),
+    output:
+        table=f"{BENCH}/rule_times.csv",
+        figure=multiext(f"{BENCH}/rule_times", ".pdf", ".png"),
+    log:
+        f"{LOGS}/benchmarks/rule_times.log",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    script:
+        "../scripts/bench_rule_times.py"
 
 
 rule benchmarks:
     input:
-        lambda wildcards: [
-            f"results/benchmarks/simulate/{scene}/{batch_name(b)}.tsv"
-            for scene in SCENES
-            for b in seed_batches(scene)
-        ],
-    output:
-        "results/benchmarks/simulate.csv",
-    log:
-        f"{LOGS}/benchmarks.log",
-    conda:
-        "../envs/edmd.yaml"
-    script:
-        "../scripts/collect_benchmarks.py"
+        f"{BENCH}/estimators.csv",
+        f"{BENCH}/accuracy.csv",
+        f"{BENCH}/engine.csv",
+        f"{BENCH}/rule_times.csv",
+        expand(f"{BENCH}/stress_{{kind}}_summary.csv", kind=["long", "large"]),

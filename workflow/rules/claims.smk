@@ -10,12 +10,19 @@ rule claims:
         displacement=f"{TABLES}/displacement.csv",
         lorentzian=f"{TABLES}/lorentzian.csv",
     output:
-        csv=f"{TABLES}/claims.csv",
+        csv=report(
+            f"{TABLES}/claims.csv",
+            caption="../report/claims.rst",
+            category="Claims",
+        ),
         md=f"{TABLES}/claims.md",
     log:
         f"{LOGS}/claims.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=5,
+        mem_mb=1000,
     params:
         readings=readings_params(),
         scenes=scene_infos(list(SCENES)),

@@ -4,9 +4,22 @@
 
 import glob
 import math
+import os
+import sys
 
 from snakemake.utils import validate
 
+from edmd.config_check import ConfigError, check_config
+
+# Every key and value is checked before anything runs (src/edmd/config_check.py): one line
+# naming the dotted key, its value and what is allowed; unknown keys get the nearest name.
+# check_config fills in the schema's defaults; validate() then re-checks with jsonschema.
+try:
+    check_config(
+        config, os.path.join(workflow.current_basedir, "../schemas/config.schema.yaml")
+    )
+except ConfigError as err:
+    sys.exit(f"Config error: {err}")
 validate(config, "../schemas/config.schema.yaml")
 
 SCENES = config["scenes"]
@@ -30,10 +43,6 @@ FIGURE_NAMES = [
 ]
 
 
-class ConfigError(ValueError):
-    pass
-
-
 # ----------------------------------------------------------------------------- package code
 # The code trigger does not see modules a script imports: list them as inputs.
 def package_files(*patterns):
@@ -43,53 +52,35 @@ def package_files(*patterns):
     return files
 
 
-ENGINE_SRC = [
-    f
-    for f in package_files("*.py")
-    if not f.endswith(("cli.py", "__main__.py", "info.py"))
-]
+# What a simulation imports: editing anything else (analysis, plots, benchmarks, claims)
+# never reruns a simulation.
+ENGINE_SRC = package_files(
+    "__init__.py",
+    "model.py",
+    "geometry.py",
+    "kernels.py",
+    "kernels_setup.py",
+    "engine.py",
+    "runner.py",
+    "io.py",
+)
 IO_SRC = package_files("io.py", "model.py")
-SCRIPT_HELPERS = ["workflow/scripts/script_common.py"]
+SCRIPT_HELPERS = ["workflow/scripts/script_common.py", "workflow/scripts/run_guard.py"]
 ANALYSIS_SRC = IO_SRC + package_files("analysis/*.py") + SCRIPT_HELPERS
 PLOTS_SRC = package_files("plots/*.py", "plots/*.mplstyle") + SCRIPT_HELPERS
 
 
 # ----------------------------------------------------------------------------- scenes
-def check_scenes():
-    for reading, pair in READINGS.items():
-        for role, scene in pair.items():
-            if scene not in SCENES:
-                raise ConfigError(
-                    f"readings.{reading}.{role} = {scene!r}: no such scene "
-                    f"(scenes are {', '.join(SCENES)})"
-                )
-            if SCENES[scene]["geometry"] != reading:
-                raise ConfigError(
-                    f"readings.{reading}.{role} = {scene!r}: that scene has geometry "
-                    f"{SCENES[scene]['geometry']!r}, expected {reading!r}"
-                )
-            if "energy" not in SCENES[scene]["observables"]:
-                raise ConfigError(
-                    f"scenes.{scene}.observables: must record energy "
-                    "(eps scales every observable)"
-                )
-        control = SCENES[pair["control"]]
-        if control["tangential_restitution"] != 1.0:
-            raise ConfigError(
-                f"scenes.{pair['control']}.tangential_restitution = "
-                f"{control['tangential_restitution']}: the control must be elastic (1.0)"
-            )
 
 
-check_scenes()
-
-
-def scenes_recording(observable, role=("paper", "control")):
+def scenes_recording(observable, role=("paper", "control", "stationary")):
     """Scenes of the readings (in the given roles) that record `observable`."""
     chosen = []
     for pair in READINGS.values():
         for r in role if isinstance(role, tuple) else (role,):
-            scene = pair[r]
+            scene = pair.get(r)  # stationary is optional
+            if scene is None:
+                continue
             if observable in SCENES[scene]["observables"] and scene not in chosen:
                 chosen.append(scene)
     return chosen
@@ -97,7 +88,7 @@ def scenes_recording(observable, role=("paper", "control")):
 
 PAPER_SCENES = [pair["paper"] for pair in READINGS.values()]
 ENERGY_SCENES = scenes_recording("energy")
-SPECTRUM_SCENES = scenes_recording("energy", role="paper")
+SPECTRUM_SCENES = scenes_recording("energy", role=("paper", "stationary"))
 SNAPSHOT_SCENES = scenes_recording("snapshots")
 TRACE_SCENES = scenes_recording("traces")
 
@@ -202,6 +193,15 @@ def analysis_file(scene, name):
 
 def figure_outputs(name):
     return multiext(f"{FIGURES}/{name}", ".pdf", ".png")
+
+
+def report_figure(name, caption):
+    """PDF and PNG of a figure; the PNG goes into `snakemake --report` with its caption."""
+    rst = f"../report/{caption}.rst"
+    png = report(
+        f"{FIGURES}/{name}.png", rst, category="Figures", labels={"figure": name}
+    )
+    return [f"{FIGURES}/{name}.pdf", png]
 
 
 def all_figures():

@@ -6,11 +6,14 @@ rule fig1_box:
     input:
         code=PLOTS_SRC + package_files("geometry.py", "model.py"),
     output:
-        figure_outputs("fig1_box"),
+        report_figure("fig1_box", "fig1"),
     log:
         f"{LOGS}/figures/fig1_box.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         box=config["figures"]["box"],
     script:
@@ -22,11 +25,14 @@ rule fig2_energy:
         series=expand(analysis_file("{scene}", "energy.npz"), scene=PAPER_SCENES),
         code=PLOTS_SRC,
     output:
-        figure_outputs("fig2_energy"),
+        report_figure("fig2_energy", "fig2"),
     log:
         f"{LOGS}/figures/fig2_energy.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scenes=scene_infos(PAPER_SCENES),
     script:
@@ -38,11 +44,14 @@ rule fig3_scaled_energy:
         series=expand(analysis_file("{scene}", "energy.npz"), scene=PAPER_SCENES),
         code=PLOTS_SRC,
     output:
-        figure_outputs("fig3_scaled_energy"),
+        report_figure("fig3_scaled_energy", "fig3"),
     log:
         f"{LOGS}/figures/fig3_scaled_energy.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scenes=scene_infos(PAPER_SCENES),
     script:
@@ -54,11 +63,14 @@ rule fig4_spectrum:
         spectra=expand(analysis_file("{scene}", "spectrum.npz"), scene=SPECTRUM_SCENES),
         code=PLOTS_SRC,
     output:
-        figure_outputs("fig4_spectrum"),
+        report_figure("fig4_spectrum", "fig4"),
     log:
         f"{LOGS}/figures/fig4_spectrum.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scenes=scene_infos(SPECTRUM_SCENES),
     script:
@@ -70,11 +82,14 @@ rule fig5_pdf:
         pdfs=expand(analysis_file("{scene}", "pdf.npz"), scene=SNAPSHOT_SCENES),
         code=PLOTS_SRC,
     output:
-        figure_outputs("fig5_pdf"),
+        report_figure("fig5_pdf", "fig5"),
     log:
         f"{LOGS}/figures/fig5_pdf.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scenes=scene_infos(SNAPSHOT_SCENES),
         readings=readings_params(),
@@ -89,11 +104,14 @@ rule fig6_displacement:
         ),
         code=PLOTS_SRC,
     output:
-        figure_outputs("fig6_displacement"),
+        report_figure("fig6_displacement", "fig6"),
     log:
         f"{LOGS}/figures/fig6_displacement.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scenes=scene_infos(SNAPSHOT_SCENES),
         readings=readings_params(),
@@ -105,11 +123,14 @@ rule fig7_billiard:
     input:
         code=PLOTS_SRC + package_files("analysis/billiard.py"),
     output:
-        figure_outputs("fig7_billiard"),
+        report_figure("fig7_billiard", "fig7"),
     log:
         f"{LOGS}/figures/fig7_billiard.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         billiard=config["figures"]["billiard"],
     script:
@@ -121,11 +142,14 @@ rule figS1_lorentzian:
         spectra=expand(analysis_file("{scene}", "lorentzian.npz"), scene=TRACE_SCENES),
         code=PLOTS_SRC,
     output:
-        figure_outputs("figS1_lorentzian"),
+        report_figure("figS1_lorentzian", "figS1"),
     log:
         f"{LOGS}/figures/figS1_lorentzian.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scenes=scene_infos(TRACE_SCENES),
         readings=readings_params(),

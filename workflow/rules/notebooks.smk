@@ -12,6 +12,9 @@ rule explore_run:
         notebook="results/notebooks/explore_run.log.ipynb",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
     params:
         scene=scene_info(PAPER_SCENES[0]),
     notebook:

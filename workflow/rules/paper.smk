@@ -1,18 +1,38 @@
-# The reproduction manuscript (`snakemake --cores 2 paper`; not in the default target).
-# Placeholder: paper/ms.tex is not written yet; the numbers it will use are generated here
-# as LaTeX macros so no number is typed by hand.
+# The reproduction manuscript: `snakemake --cores 2 paper` builds results/paper/ms.pdf from
+# paper/ms.tex (not in the default target; needs latexmk and texlive, see .ci/paper.sh).
+# Every number in the text comes from results/ through the macros paper_numbers generates.
+
+PAPER = "results/paper"
 
 
 rule paper_numbers:
     input:
         claims=f"{TABLES}/claims.csv",
         dissipation=f"{TABLES}/dissipation.csv",
+        spectra=f"{TABLES}/spectra.csv",
+        pdf=f"{TABLES}/pdf.csv",
+        displacement=f"{TABLES}/displacement.csv",
+        lorentzian=f"{TABLES}/lorentzian.csv",
+        code=IO_SRC + package_files("geometry.py") + SCRIPT_HELPERS,
     output:
-        "results/paper/numbers.tex",
+        numbers=f"{PAPER}/numbers.tex",
+        claims=f"{PAPER}/claims_table.tex",
+        verdicts=f"{PAPER}/verdicts.tex",
     log:
         f"{LOGS}/paper/numbers.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        scenes=scene_infos(list(SCENES)),
+        specs={scene: run_spec(scene) for scene in SCENES},
+        readings=readings_params(),
+        analysis=ANALYSIS,
+        figures=config["figures"],
+        thresholds=config["claims"],
+        seeds_per_job=config["seeds_per_job"],
     script:
         "../scripts/paper_numbers.py"
 
@@ -20,14 +40,20 @@ rule paper_numbers:
 rule paper:
     input:
         tex="paper/ms.tex",
-        numbers=rules.paper_numbers.output,
+        generated=rules.paper_numbers.output,
         figures=all_figures(),
-        claims=f"{TABLES}/claims.md",
     output:
-        "paper/ms.pdf",
+        f"{PAPER}/ms.pdf",
     log:
         f"{LOGS}/paper/latexmk.log",
     conda:
         "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=1000,
+    params:
+        outdir=lambda wildcards, output: os.path.dirname(output[0]),
+    # Fixed dates in the PDF (SOURCE_DATE_EPOCH): the same inputs give the same file.
     shell:
-        "latexmk -pdf -interaction=nonstopmode -cd {input.tex} > {log} 2>&1"
+        "SOURCE_DATE_EPOCH=0 FORCE_SOURCE_DATE=1 latexmk -pdf -interaction=nonstopmode "
+        '-halt-on-error -cd -outdir="$PWD/{params.outdir}" {input.tex} > {log} 2>&1'

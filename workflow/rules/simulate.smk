@@ -17,7 +17,12 @@ rule simulate:
     conda:
         "../envs/edmd.yaml"
     resources:
-        runtime=60,
+        # Minutes: 10 plus the batch at a pessimistic 2e6 collisions per minute (measured
+        # about 1.5e7 for N = 256); scale it per cluster with --set-resources (docs/cluster.md).
+        runtime=lambda wildcards: 10
+        + math.ceil(
+            len(batch_seeds(wildcards)) * run_spec(wildcards.scene)["collisions"] / 2e6
+        ),
         mem_mb=1000,
     params:
         spec=lambda wildcards: run_spec(wildcards.scene),

@@ -30,6 +30,11 @@ properties:
       properties:
         paper: {type: string, description: "scene of the paper's run (e = 0.5)"}
         control: {type: string, description: "the same scene with e = 1"}
+        stationary:
+          type: string
+          description: >
+            optional: the paper's run after a longer transient (eps stationary); the
+            claims table repeats the paper's claims for it
 
   scenes:
     type: object
@@ -76,6 +81,13 @@ properties:
             minimum: 1
             default: 20
             description: shuffles per run for the shuffled-increment null model
+          null_windows:
+            type: integer
+            minimum: 1
+            default: 8
+            description: >
+              windows of the drift-aware null (increments shuffled only within each window,
+              so every window keeps its own eps)
       pdf:
         type: object
         additionalProperties: false
@@ -110,6 +122,13 @@ properties:
             minimum: 1
             default: 40
             description: shuffled fields per displacement field for the eddy null models
+          levels:
+            type: integer
+            minimum: 1
+            default: 3
+            description: >
+              scales of the vortex number: level 0 the whole box, level k ~ 2^k sub-boxes
+              along the shorter side
       lorentzian:
         type: object
         additionalProperties: false
@@ -160,7 +179,7 @@ properties:
         minimum: 0
         maximum: 1
         default: 0.99
-        description: R^2 of the straight-line fit to log E(n_col) needed for "exponential"
+        description: unused (kept for old configs); "exponential" is judged by eps_drift_max
       eps_drift_max:
         type: number
         exclusiveMinimum: 0
@@ -171,6 +190,14 @@ properties:
         exclusiveMinimum: 0
         default: 0.3
         description: "|alpha + 2| allowed for 'close to -2' (on top of the error bar)"
+      slow_weight_max:
+        type: number
+        minimum: 0
+        maximum: 1
+        default: 0.1
+        description: >
+          largest weight of a slow exponential in a single disk's velocity autocorrelation
+          still called "Lorentzian" (one time scale)
       tau_tolerance:
         type: number
         exclusiveMinimum: 0

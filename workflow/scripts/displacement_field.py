@@ -1,38 +1,31 @@
-"""Displacement fields over dn = lag x snapshot interval (Fig. 6) and their eddy strength."""
+"""Displacement fields over dn = lag x snapshot interval (Fig. 6) and their eddy measures.
+
+The eddy measure of the claims table is the vortex number (analysis.displacement.vortex_number:
+normalised angular momentum of the displacements at every scale, over its shuffled null).
+The cell enstrophy and the coherence (share of |dx|^2 in the cell-mean field), each over its
+shuffled null, are reported beside it.
+"""
 
 import numpy as np
 
 from edmd.analysis.displacement import (
     coarse_grained_field,
     coarse_grained_vorticity,
+    coherence,
     displacement_field,
     eddy_strength,
+    shuffled_null,
+    vortex_number,
 )
 from edmd.io import read_run
 from script_common import mean_and_error, output_for, redirect_output, run_files, write_csv
 
 redirect_output(snakemake)
-
-
-def coherence(start, disp, width, height, cells):
-    """Share of <|dx|^2> carried by the cell-mean field (count-weighted): 1 when every disk
-    moves with its cell, ~ 1 / (disks per cell) for independent displacements."""
-    _, _, ux, uy, counts = coarse_grained_field(start, disp, width, height, cells)
-    mean_sq = np.nansum(counts * (ux**2 + uy**2)) / counts.sum()
-    return mean_sq / np.mean(np.sum(disp**2, axis=1))
-
-
-def coherence_ratio(start, disp, width, height, cells, rng, n_shuffles):
-    null = [coherence(start, disp[rng.permutation(len(disp))], width, height, cells)
-            for _ in range(n_shuffles)]
-    return coherence(start, disp, width, height, cells) / np.mean(null)
-
-
 p = snakemake.params
 rng = np.random.default_rng(19950102)
 summary = []
 for scene, info in p.scenes.items():
-    ratios, z_scores, coherences, example = [], [], [], None
+    per_seed, example = [], None
     for path in run_files(snakemake, scene):
         run = read_run(path)
         snap = run.snapshots
@@ -45,8 +38,13 @@ for scene, info in p.scenes.items():
             start, disp = snap.positions[k], displacement_field(
                 snap.positions[k], snap.positions[k + p.lag_snapshots])
             eddy = eddy_strength(start, disp, width, height, cells, rng, n_shuffles=p.shuffles)
-            per_run.append((eddy["ratio"], eddy["z_score"],
-                            coherence_ratio(start, disp, width, height, cells, rng, p.shuffles)))
+            vortex = vortex_number(start, disp, width, height, rng, n_shuffles=p.shuffles,
+                                   levels=p.levels)
+            coh = shuffled_null(
+                lambda q, u: coherence(q, u, width, height, cells), start, disp, rng,
+                n_shuffles=p.shuffles)
+            per_run.append((vortex["number"], vortex["z_score"], vortex["level"],
+                            eddy["ratio"], eddy["z_score"], coh["ratio"], vortex["null_mean"]))
             if example is None:
                 xc, yc, ux, uy, counts = coarse_grained_field(start, disp, width, height, cells)
                 example = dict(
@@ -55,24 +53,27 @@ for scene, info in p.scenes.items():
                     vorticity=coarse_grained_vorticity(start, disp, width, height, cells),
                     n_start=snap.n_col[k], n_end=snap.n_col[k + p.lag_snapshots],
                     seed=run.spec.seed, ratio=eddy["ratio"], z_score=eddy["z_score"],
+                    vortex_number=vortex["number"], vortex_z=vortex["z_score"],
+                    vortex_level=vortex["level"], vortex_ratios=vortex["ratios"],
                 )
-        ratios.append(np.mean([r for r, _, _ in per_run]))
-        z_scores.append(np.mean([z for _, z, _ in per_run]))
-        coherences.append(np.mean([c for _, _, c in per_run]))
-    ratio, ratio_err = mean_and_error(ratios)
-    z, z_err = mean_and_error(z_scores)
-    coh, coh_err = mean_and_error(coherences)
+        per_seed.append(np.mean(per_run, axis=0))
+    per_seed = np.array(per_seed)  # [seeds, 7]: one mean per run, errors over runs
+    (vn, vn_err), (vz, vz_err), (lvl, _), (ratio, ratio_err), (z, z_err), (coh, coh_err), (
+        vnull, _) = (mean_and_error(col) for col in per_seed.T)
     np.savez_compressed(output_for(snakemake.output.fields, scene, "displacement.npz"),
-                        ratio_mean=ratio, ratio_err=ratio_err, ratios=np.array(ratios),
+                        ratio_mean=ratio, ratio_err=ratio_err, ratios=per_seed[:, 3],
+                        vortex_mean=vn, vortex_err=vn_err, vortex_null_mean=vnull, vortex_numbers=per_seed[:, 0],
                         **example)
     summary.append(dict(
         scene=scene, geometry=info["geometry"], phi=info["phi"], e=info["e"],
-        n_disks=info["n_disks"], seeds=len(ratios),
+        n_disks=info["n_disks"], seeds=len(per_seed),
         lag_collisions=int(example["n_end"] - example["n_start"]),
         cells_x=cells[0], cells_y=cells[1],
+        vortex_number=vn, vortex_number_err=vn_err, vortex_null_mean=vnull, vortex_z=vz, vortex_z_err=vz_err,
+        vortex_level_mean=lvl,
         eddy_ratio=ratio, eddy_ratio_err=ratio_err, eddy_z=z, eddy_z_err=z_err,
         coherence_ratio=coh, coherence_ratio_err=coh_err,
     ))
-    print(f"{scene}: enstrophy / shuffled = {ratio:.3f} +- {ratio_err:.3f}, coherence / "
-          f"shuffled = {coh:.3f} +- {coh_err:.3f}")
+    print(f"{scene}: vortex number {vn:.3g} +- {vn_err:.2g} (z {vz:.3g}), enstrophy / shuffled "
+          f"= {ratio:.3f} +- {ratio_err:.3f}, coherence / shuffled = {coh:.3f} +- {coh_err:.3f}")
 write_csv(snakemake.output.table, summary)

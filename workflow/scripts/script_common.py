@@ -6,6 +6,8 @@ import os
 import re
 import sys
 
+import run_guard  # noqa: F401  (a damaged run file is re-simulated on the next run)
+
 
 def redirect_output(snakemake):
     """Send print() and warnings of the script to its rule log."""

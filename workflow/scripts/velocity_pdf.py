@@ -26,9 +26,9 @@ for scene, info in p.scenes.items():
         v = scaled_velocities(snap.velocities[keep], snap.log_velocity_unit[keep],
                               snap.n_col[keep], eps)
         pooled.append(v[..., 0])
-        # Each snapshot's v~_x over its own rms of v~_x (not of both components: the
-        # inelastic runs are anisotropic, <v_x^2> != <v_y^2>, and the PDF's shape is asked).
-        normalised.append(per_snapshot_normalised(v[..., :1])[..., 0])
+        # Each snapshot's v~_x over its own rms of v~_x (components="each": the inelastic
+        # runs are anisotropic, <v_x^2> != <v_y^2>, and the PDF's shape is asked).
+        normalised.append(per_snapshot_normalised(v, components="each")[..., 0])
         anisotropy.append(np.mean(v[..., 0] ** 2) / np.mean(v[..., 1] ** 2))
     pooled, normalised = np.array(pooled), np.array(normalised)  # [seeds, S, N]
     n_snapshots = pooled.shape[1]

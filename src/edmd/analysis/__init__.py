@@ -8,13 +8,16 @@ exact conventions: MODEL.md):
 - `scaled`        the scaled state: log E~ = log E + eps n, E~ / <E~>, v~ = v exp(eps n / 2)
                   (Fig. 3, and the input of Figs. 4-5).
 - `spectra`       averaged windowed periodograms, log-binned log-log slopes with errors, the
-                  shuffled-increment random-walk null model, the paper's sampling protocol (Fig. 4).
+                  shuffled-increment random-walk null model and its drift-aware (windowed) variant, the
+                  paper's sampling protocol (Fig. 4).
 - `pdf`           velocity PDFs with counting errors, excess kurtosis with error, per-snapshot
                   normalisation, Gaussian vs exponential (Laplace) maximum-likelihood fits (Fig. 5).
-- `displacement`  displacement fields, coarse-grained vorticity, an eddy strength against a
-                  shuffled null, and the spatial correlation of displacement directions (Fig. 6).
-- `lorentzian`    single-disk velocity spectra, Lorentzian fits and autocorrelation times
-                  (the text's "Lorentzian" claim).
+- `displacement`  displacement fields, coarse-grained vorticity, the vortex number (eddy
+                  number of the claims: angular momentum at every scale over a shuffled null),
+                  enstrophy and coherence against shuffled nulls, and the spatial correlation
+                  of displacement directions (Fig. 6).
+- `lorentzian`    single-disk velocity spectra, Lorentzian fits, autocorrelation times and a
+                  two-time-scale fit of the autocorrelation (the text's "Lorentzian" claim).
 - `billiard`      the dispersing billiard of Fig. 7: the cage, the region the centre can reach,
                   and specular trajectories.
 

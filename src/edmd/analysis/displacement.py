@@ -190,3 +190,117 @@ def displacement_correlation(
         var = np.bincount(b, prod**2, nb) / counts - mean**2
         err = np.sqrt(np.maximum(var, 0.0) / counts)
     return 0.5 * (edges[1:] + edges[:-1]), mean, err, counts
+
+
+def coherence(positions, displacements, box_width, box_height, n_cells, periodic=False):
+    """Share of <|Delta x|^2> carried by the cell-mean field (count-weighted).
+
+    Q = sum_cells m_c |U_c|^2 / sum_i |Delta x_i|^2, U_c the mean displacement of the m_c disks
+    in cell c: 1 when every disk moves with its cell, ~ 1 / (disks per cell) for independent
+    displacements (measure it against `shuffled_null`). Direction-blind: a uniform drift,
+    a shear and an eddy all count.
+    """
+    _, _, ux, uy, counts = coarse_grained_field(
+        positions, displacements, box_width, box_height, n_cells, periodic=periodic
+    )
+    u = np.asarray(displacements, dtype=float)
+    return float(np.nansum(counts * (ux**2 + uy**2)) / np.sum(u**2))
+
+
+def _scale_levels(box_width, box_height, levels):
+    """Sub-box grids (nx, ny) of the vortex number: level 0 the whole box, level k ~ 2^k
+    roughly square sub-boxes along the shorter side."""
+    grids = [(1, 1)]
+    short = min(box_width, box_height)
+    for k in range(1, levels):
+        side = short / 2**k
+        grids.append((max(1, round(box_width / side)), max(1, round(box_height / side))))
+    return grids
+
+
+def _rotation_per_level(p, u, box_width, box_height, grids):
+    """For each grid: mean over sub-boxes of m_b l_b^2, l_b the normalised angular momentum."""
+    out = []
+    for nx, ny in grids:
+        ix = np.clip((p[:, 0] * nx / box_width).astype(int), 0, nx - 1)
+        iy = np.clip((p[:, 1] * ny / box_height).astype(int), 0, ny - 1)
+        b = iy * nx + ix
+        m = np.bincount(b, minlength=nx * ny).astype(float)
+        ok = m >= 3
+        cx = np.bincount(b, p[:, 0], nx * ny) / np.maximum(m, 1)
+        cy = np.bincount(b, p[:, 1], nx * ny) / np.maximum(m, 1)
+        rx, ry = p[:, 0] - cx[b], p[:, 1] - cy[b]
+        ang = np.bincount(b, rx * u[:, 1] - ry * u[:, 0], nx * ny)
+        norm = np.bincount(b, np.hypot(rx, ry) * np.hypot(u[:, 0], u[:, 1]), nx * ny)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ell = ang / norm
+        out.append(float(np.mean(m[ok] * ell[ok] ** 2)))
+    return np.array(out)
+
+
+def vortex_number(positions, displacements, box_width, box_height, rng, n_shuffles=100,
+                  levels=3) -> dict:
+    """Eddy number: the rotation of the displacement field at every scale, over its shuffled null.
+
+    At level k the box is cut into sub-boxes (level 0: the whole box; then ~2^k per shorter
+    side, `_scale_levels`). In sub-box b with m_b disks, start positions r_i about their
+    centroid c_b,
+        l_b = sum_i (r_i - c_b) x Delta x_i / sum_i |r_i - c_b| |Delta x_i|,
+    the normalised angular momentum: 1 for a rigid rotation filling the sub-box, 0 for a
+    translation (the centroid makes any uniform drift drop out), O(1 / sqrt(m_b)) at random.
+    Lambda_k = <m_b l_b^2>_b is O(1) for independent displacements at every level and grows
+    ~ m_b for an eddy the size of the sub-boxes, so one box-filling vortex (level 0) and
+    several small ones (level >= 1) both register, unlike the cell enstrophy, which an eddy
+    filling a few coarse cells hardly changes (its vorticity sits in cells shared with the
+    walls). Like any vorticity measure it also counts a shear (rotation plus strain); the
+    quiver plot tells the two apart.
+    Null: displacements permuted among the disks (`n_shuffles` times); per level
+    R_k = Lambda_k / <Lambda_k>_null; the eddy number is R = max_k R_k, and the same maximum
+    over each shuffled field gives its null distribution (so the look-elsewhere effect of
+    taking a maximum is in the null too).
+    Returns dict: number (R), null_mean, null_std, z_score, p_value, level (argmax k),
+    ratios (R_k), grids, null (R of each shuffle).
+    """
+    p = np.asarray(positions, dtype=float)
+    u = np.asarray(displacements, dtype=float)
+    grids = _scale_levels(box_width, box_height, levels)
+    lam = _rotation_per_level(p, u, box_width, box_height, grids)
+    null_lam = np.array([
+        _rotation_per_level(p, u[rng.permutation(len(u))], box_width, box_height, grids)
+        for _ in range(n_shuffles)
+    ])
+    scale = null_lam.mean(axis=0)
+    ratios = lam / scale
+    null = (null_lam / scale).max(axis=1)
+    number = float(ratios.max())
+    std = float(null.std(ddof=1))
+    return {
+        "number": number,
+        "null_mean": float(null.mean()),
+        "null_std": std,
+        "z_score": float((number - null.mean()) / std),
+        "p_value": float((1 + np.sum(null >= number)) / (1 + n_shuffles)),
+        "level": int(np.argmax(ratios)),
+        "ratios": ratios,
+        "grids": grids,
+        "null": null,
+    }
+
+
+def shuffled_null(statistic, positions, displacements, rng, n_shuffles=100) -> dict:
+    """Any field statistic(positions, displacements) against displacements permuted among disks.
+
+    Returns dict: value, null_mean, null_std, ratio (= value / null_mean), z_score.
+    """
+    p = np.asarray(positions, dtype=float)
+    u = np.asarray(displacements, dtype=float)
+    value = statistic(p, u)
+    null = np.array([statistic(p, u[rng.permutation(len(u))]) for _ in range(n_shuffles)])
+    mean, std = float(null.mean()), float(null.std(ddof=1))
+    return {
+        "value": float(value),
+        "null_mean": mean,
+        "null_std": std,
+        "ratio": float(value / mean),
+        "z_score": float((value - mean) / std),
+    }

@@ -9,6 +9,15 @@ Discrete-time note: a series with C(k) = rho^k (AR(1), rho = exp(-dt / tau)) has
 P ~ 1 / (1 + 4 rho sin^2(pi f dt) / (1 - rho)^2): Lorentzian with tau_L = sqrt(rho) dt /
 (1 - rho) = tau (1 - dt^2 / (24 tau^2) + ...) at low f, but flattening near Nyquist.
 Fit Lorentzians below ~0.1 / dt.
+
+Which series and which number the claims table uses (workflow/scripts/single_disk_spectrum.py):
+the velocity over the instantaneous rms, v_x / sqrt(E(n)/N)
+(`scaled.energy_normalised_velocities`), not v~_x with one eps per run; the tau of
+`fit_lorentzian`; and the slow weight of `two_timescale_fit` to decide whether one time scale
+describes the motion. Measured (paper protocol, N = 256): the energy normalisation changes
+tau_acf by < 2% (1066 -> 1053 collisions, literal box), so the long autocorrelation time is
+not the global E~ drift but a slow component of weight ~0.45 (tau ~ 1200) that e = 1 lacks.
+The raw v~_x results are reported beside it.
 """
 
 from __future__ import annotations
@@ -147,4 +156,46 @@ def autocorrelation_time(
         "n_lags": k_end,
         "lags": lags * dt,
         "acf": mean_c,
+    }
+
+
+def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
+    """Fit C(t) = (1 - w) exp(-t / tau_fast) + w exp(-t / tau_slow), tau_slow >= 2 tau_fast.
+
+    The two times are kept a factor >= 2 apart so that w is identifiable: for a single
+    exponential the fit puts w ~ 0 instead of splitting one decay between two equal times.
+
+    A single-disk velocity that is Lorentzian has w = 0 (or tau_slow = tau_fast). A slow
+    component of weight w (e.g. a disk carried by a long-lived collective flow) makes the
+    spectrum a sum of two Lorentzians; `autocorrelation_time` then returns a time between the
+    two. `lags` in time units, `acf` the series-averaged C (C(0) = 1); fit up to `max_lag`
+    (default: all lags). Returns dict: tau_fast, tau_slow, slow_weight, rms_residual
+    (NaNs if the fit fails).
+    """
+    from scipy.optimize import curve_fit
+
+    t = np.asarray(lags, dtype=float)
+    c = np.asarray(acf, dtype=float)
+    if max_lag is not None:
+        c, t = c[t <= max_lag], t[t <= max_lag]
+
+    def model(x, log_t1, log_dt, w):
+        t1 = np.exp(log_t1)
+        return (1.0 - w) * np.exp(-x / t1) + w * np.exp(-x / (t1 * (2.0 + np.exp(log_dt))))
+
+    below = np.nonzero(c < np.exp(-1.0))[0]
+    t_e = t[below[0]] if below.size else t[-1]
+    try:
+        popt, _ = curve_fit(model, t, c, p0=(np.log(0.5 * t_e + 1e-12), np.log(8.0), 0.3),
+                            bounds=([-np.inf, -np.inf, 0.0], [np.inf, np.inf, 1.0]))
+    except (RuntimeError, ValueError):
+        nan = float("nan")
+        return {"tau_fast": nan, "tau_slow": nan, "slow_weight": nan, "rms_residual": nan}
+    t1 = np.exp(popt[0])
+    t2 = t1 * (2.0 + np.exp(popt[1]))
+    return {
+        "tau_fast": float(t1),
+        "tau_slow": float(t2),
+        "slow_weight": float(popt[2]),
+        "rms_residual": float(np.sqrt(np.mean((c - model(t, *popt)) ** 2))),
     }

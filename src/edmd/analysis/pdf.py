@@ -56,15 +56,26 @@ def excess_kurtosis(x, method: str = "delta", rng=None, n_boot: int = 1000):
     raise ValueError(f"method must be 'delta' or 'bootstrap', got {method!r}")
 
 
-def per_snapshot_normalised(v):
-    """Each snapshot's velocity components divided by that snapshot's rms component.
+def per_snapshot_normalised(v, components: str = "each"):
+    """Each snapshot's velocities divided by that snapshot's rms, so pooled snapshots show the
+    shape of the distribution, not the spread of snapshot energies.
 
-    v: [S, N, 2] (or [S, ...]); snapshot s is divided by sqrt(mean over disks and components
-    of v_s^2) = sqrt(E_s / N) in 2D, so every snapshot has unit mean-square component and the
-    pooled PDF shows the shape of the distribution, not the spread of snapshot energies.
+    v: [S, N, 2] (snapshot, disk, component), or [S, N] for one component.
+    components="each" (default): every component over its own rms in that snapshot,
+        v_s,c / sqrt(<v_s,c^2>_disks). Use this for PDFs of one component: in the inelastic
+        runs the components differ (literal box <v_x^2> / <v_y^2> ~ 0.5), and dividing v_x by
+        an rms that mixes in v_y would give it a width != 1 that changes from run to run.
+    components="joint": every component over the rms over disks and components,
+        sqrt(<|v_s|^2> / 2) = sqrt(E_s / N) in 2D (the snapshot's temperature); keeps the
+        anisotropy visible. Both give unit mean-square component per snapshot.
     """
     v = np.asarray(v, dtype=float)
-    axes = tuple(range(1, v.ndim))
+    if components == "each":
+        axes = (1,)
+    elif components == "joint":
+        axes = tuple(range(1, v.ndim))
+    else:
+        raise ValueError(f"components must be 'each' or 'joint', got {components!r}")
     rms = np.sqrt(np.mean(v**2, axis=axes, keepdims=True))
     return v / rms
 

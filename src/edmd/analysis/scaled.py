@@ -52,3 +52,23 @@ def scaled_velocities(velocities, log_velocity_unit, n_col, eps: float):
         )
     factor = np.exp(log_unit + 0.5 * eps * n)
     return v * factor.reshape((-1,) + (1,) * (v.ndim - 1))
+
+
+def energy_normalised_velocities(velocities, log_velocity_unit, log_E, n_disks: int):
+    """u = v / sqrt(E(n) / N) = v~ / sqrt(E~(n) / N): velocities in units of the instantaneous
+    rms velocity component (unit mass, 2D: E = sum |v|^2 / 2, so <v_c^2> = E / N).
+
+    The factor exp(eps n / 2) cancels: u does not depend on eps, and it carries none of the
+    global fluctuation of E~ (Fig. 3), only how one disk moves relative to the whole packing.
+    velocities [M, ...] stored in the engine unit (time on axis 0); log_velocity_unit [M];
+    log_E [M] = log E at the same times (the run's /energy/log_E interpolated to them).
+    """
+    v = np.asarray(velocities, dtype=float)
+    log_unit = np.asarray(log_velocity_unit, dtype=float)
+    log_E = np.asarray(log_E, dtype=float)
+    if log_unit.shape != (v.shape[0],) or log_E.shape != (v.shape[0],):
+        raise ValueError(
+            f"log_velocity_unit {log_unit.shape} and log_E {log_E.shape} must be ({v.shape[0]},)"
+        )
+    factor = np.exp(log_unit - 0.5 * (log_E - np.log(n_disks)))
+    return v * factor.reshape((-1,) + (1,) * (v.ndim - 1))

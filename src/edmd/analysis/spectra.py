@@ -145,3 +145,25 @@ def sample_series(series, every: int, length: int, n_segments: int, start: int =
             f"series gives {s.size} points at every={every} from start={start}, need {need}"
         )
     return s[:need].reshape(n_segments, length)
+
+
+def windowed_shuffled_increment_null(log_E, window: int, rng):
+    """Drift-aware surrogate log E: the increments shuffled only within windows of `window`.
+
+    Each window keeps its own total loss, hence its own eps (the slow drift of the
+    dissipation rate that `dissipation.windowed_dissipation_rates` measures), while the
+    order inside it is destroyed. If eps drifts, E~ made with one eps per run is bent
+    (U-shaped) and its spectrum steeper than 1/f^2 at frequencies below ~1 / window; this
+    null carries the same bend, so a slope that differs from it is more than drift plus a
+    random walk. A trailing partial window is shuffled on its own. window >= len(log_E) - 1
+    is `shuffled_increment_null`.
+    """
+    log_E = np.asarray(log_E, dtype=float)
+    steps = np.diff(log_E)
+    window = int(window)
+    if window < 1:
+        raise ValueError(f"window must be >= 1, got {window}")
+    out = np.empty_like(steps)
+    for a in range(0, steps.size, window):
+        out[a : a + window] = rng.permutation(steps[a : a + window])
+    return log_E[0] + np.concatenate(([0.0], np.cumsum(out)))

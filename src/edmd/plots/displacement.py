@@ -35,7 +35,8 @@ def _panel(fig, ax, d, title):
 def displacement_figure(rows):
     """rows: list of dicts(paper=field, control=field), one row per geometry reading.
     A field: positions, displacements [N, 2], box_width, box_height, x_cells, y_cells,
-    vorticity [ny, nx], n_start, n_end, seed, ratio_mean, ratio_err, info."""
+    vorticity [ny, nx], n_start, n_end, seed, ratio_mean, ratio_err, info, and (the eddy number
+    of analysis.displacement.vortex_number) vortex_mean, vortex_err, vortex_null_mean."""
     plt = use_style()
     aspects = [float(r["paper"]["box_height"]) / float(r["paper"]["box_width"]) for r in rows]
     fig, axes = plt.subplots(len(rows), 2, figsize=(7.4, 2.9 * sum(aspects) + 1.1 * len(rows)),
@@ -44,13 +45,17 @@ def displacement_figure(rows):
         for j, role in enumerate(("paper", "control")):
             d = row[role]
             title = (f"{describe(d['info'])}\nseed {int(d['seed'])}, $n$ = {int(d['n_start'])}"
-                     f"-{int(d['n_end'])};  $S/S_{{null}}$ = "
-                     f"{float(d['ratio_mean']):.2f} $\\pm$ {float(d['ratio_err']):.2f}")
+                     f"-{int(d['n_end'])};  eddy number $R$ = "
+                     + (f"{float(d['vortex_mean']):.0f} $\\pm$ {float(d['vortex_err']):.0f}"
+                        if "vortex_mean" in d else "n/a")
+                     + (f" (null {float(d['vortex_null_mean']):.1f})"
+                        if "vortex_null_mean" in d else ""))
             _panel(fig, axes[k, j], d, title)
             panel_label(axes[k, j], "abcdef"[2 * k + j])
     d = rows[0]["paper"]
     fig.suptitle(f"Fig. 6  Displacements $x_i(n+\\delta n) - x_i(n)$, "
                  f"$\\delta n$ = {int(d['n_end'] - d['n_start'])} collisions (arrows to scale)\n"
-                 "colour: coarse-grained vorticity; $S/S_{null}$: its enstrophy over that of "
-                 "shuffled displacements (mean $\\pm$ s.e. over seeds)")
+                 "colour: coarse-grained vorticity; $R$: normalised angular momentum of the "
+                 "displacements at the best of 3 scales\nover that of shuffled displacements "
+                 "(mean $\\pm$ s.e. over seeds; no eddies: $R$ = null)")
     return fig

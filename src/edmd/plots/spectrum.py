@@ -16,14 +16,21 @@ def fit_line(log_f, log_P, err, slope):
 def spectrum_figure(spectra):
     """spectra: {label: dict(f, power, power_err, null_power, slope, slope_err, null_slope,
     null_slope_err, fit_fmin, fit_fmax, binned_log_f, binned_log_P, binned_err, segments,
-    length, dt, info)}, one panel each."""
+    length, dt, info[, drift_null_power, drift_null_slope, drift_null_slope_err, drift_window])},
+    one panel each."""
     plt = use_style()
-    fig, axes = plt.subplots(1, len(spectra), figsize=(3.6 * len(spectra), 3.3), squeeze=False)
-    for k, (ax, (label, s)) in enumerate(zip(axes[0], spectra.items())):
+    ncols = min(len(spectra), 2)
+    nrows = -(-len(spectra) // ncols)
+    fig, axes = plt.subplots(nrows, ncols, figsize=(3.9 * ncols, 3.4 * nrows), squeeze=False)
+    for k, (ax, (label, s)) in enumerate(zip(axes.ravel(), spectra.items())):
         f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, np.asarray(s["null_power"])[1:], color="0.6", lw=0.8,
                   label=f"shuffled-increment null: {s['null_slope']:.2f} $\\pm$ "
                         f"{s['null_slope_err']:.2f}")
+        if "drift_null_power" in s:
+            ax.loglog(f, np.asarray(s["drift_null_power"])[1:], color="C2", lw=0.8, alpha=0.8,
+                      label=f"drift-aware null ({int(s['drift_window'])}-collision windows): "
+                            f"{s['drift_null_slope']:.2f} $\\pm$ {s['drift_null_slope_err']:.2f}")
         ax.loglog(f, P, color="C0", lw=0.8, label=r"$\tilde E$")
         bx, by, be = s["binned_log_f"], s["binned_log_P"], s["binned_err"]
         ax.errorbar(10**bx, 10**by, yerr=np.log(10) * 10**by * be, fmt="o", color="C0",
@@ -36,8 +43,8 @@ def spectrum_figure(spectra):
         ax.loglog(f, 3 * P[0] * (f / f[0]) ** -2.0, "k--", lw=0.8, label="$1/f^2$")
         ax.set_xlabel("$f$ (1 / collision)")
         ax.set_ylabel(r"$S_{\tilde E}(f)$")
-        ax.set_title(describe(s["info"]))
-        ax.legend(loc="upper right", fontsize=6.5)
+        ax.set_title(describe(s["info"]) + f", transient {int(s['info']['transient'])}")
+        ax.legend(loc="lower left", fontsize=6)
         panel_label(ax, "abcd"[k])
     s = next(iter(spectra.values()))
     fig.suptitle(f"Fig. 4  Power spectrum of $\\tilde E$: {s['length']} samples every "

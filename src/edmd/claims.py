@@ -1,0 +1,291 @@
+"""Verdicts on the claims of Taguchi & Takayasu (1995): numbers in, verdict out.
+
+Pure functions, no I/O: every threshold is an argument (the pipeline passes config `claims:`).
+A claim is "reproduced" when the numbers say what the paper says, "not reproduced" when they
+say otherwise beyond the error bars, and "inconclusive" when the error bars cannot tell.
+`build_rows` turns the analysis tables (one dict per scene) into the rows of
+results/tables/claims.csv; tests: tests/test_claims.py.
+"""
+
+from __future__ import annotations
+
+import math
+
+REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
+VERDICTS = (REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE)
+
+
+def _ok(*values) -> bool:
+    return all(isinstance(v, (int, float)) and math.isfinite(v) for v in values)
+
+
+def combined(*errors) -> float:
+    """Standard error of a sum or difference of independent estimates."""
+    return math.sqrt(sum(e * e for e in errors))
+
+
+# ----------------------------------------------------------------------------- verdicts
+def verdict_single_exponential(first, first_err, second, second_err, sigmas, drift_max):
+    """E decays exponentially, i.e. with one rate: eps of the first and second half of the
+    observation (mean and standard error over seeds) are compared.
+
+    d = second - first, s = combined error, m = mean of the halves.
+    - |d| > sigmas s and |d| > drift_max m: the rate drifts more than allowed -> not reproduced.
+    - |d| <= drift_max m (drift absent or small), and the resolution sigmas s <= drift_max m
+      (the data could have seen a drift of that size) -> reproduced.
+    - otherwise (error bars wider than the allowed drift) -> inconclusive.
+    """
+    if not _ok(first, first_err, second, second_err):
+        return INCONCLUSIVE
+    d, s, m = abs(second - first), combined(first_err, second_err), 0.5 * (first + second)
+    if m <= 0:
+        return INCONCLUSIVE
+    if d > sigmas * s and d > drift_max * m:
+        return NOT_REPRODUCED
+    if d <= drift_max * m and sigmas * s <= drift_max * m:
+        return REPRODUCED
+    return INCONCLUSIVE
+
+
+def verdict_positive_rate(eps, eps_err, sigmas):
+    """A mean dissipation rate eps > 0 exists: eps above zero by > sigmas errors."""
+    if not _ok(eps, eps_err):
+        return INCONCLUSIVE
+    if eps > sigmas * eps_err:
+        return REPRODUCED
+    if eps + sigmas * eps_err < 0 or (eps_err == 0 and eps <= 0):
+        return NOT_REPRODUCED
+    return INCONCLUSIVE
+
+
+def verdict_slope(slope, slope_err, target, tolerance, sigmas):
+    """Spectral exponent close to `target`: |slope - target| within tolerance plus error;
+    reproduced only if the error bar itself is narrower than the tolerance."""
+    if not _ok(slope, slope_err):
+        return INCONCLUSIVE
+    distance = abs(slope - target)
+    if distance <= tolerance + sigmas * slope_err:
+        return REPRODUCED if sigmas * slope_err <= tolerance else INCONCLUSIVE
+    return NOT_REPRODUCED
+
+
+def verdict_differs(a, a_err, b, b_err, sigmas):
+    """a differs from b by more than `sigmas` combined standard errors (e.g. a slope and its
+    null model's): reproduced if it does, not reproduced if it does not."""
+    if not _ok(a, a_err, b, b_err):
+        return INCONCLUSIVE
+    return REPRODUCED if abs(a - b) > sigmas * combined(a_err, b_err) else NOT_REPRODUCED
+
+
+def verdict_non_gaussian(k_inelastic, k_inelastic_err, k_elastic, k_elastic_err, sigmas,
+                         gaussian_margin=0.1, resolution=0.5):
+    """Non-Gaussian at e = 0.5 (excess kurtosis > 0 by > sigmas errors), Gaussian at e = 1
+    (|kurtosis| within sigmas errors + `gaussian_margin`). If not both: inconclusive when the
+    e = 0.5 error bar (sigmas errors) is wider than `resolution`, else not reproduced."""
+    if not _ok(k_inelastic, k_inelastic_err, k_elastic, k_elastic_err):
+        return INCONCLUSIVE
+    inelastic_non_gaussian = k_inelastic > sigmas * k_inelastic_err
+    elastic_gaussian = abs(k_elastic) <= sigmas * k_elastic_err + gaussian_margin
+    if inelastic_non_gaussian and elastic_gaussian:
+        return REPRODUCED
+    if k_inelastic_err * sigmas > resolution:
+        return INCONCLUSIVE
+    return NOT_REPRODUCED
+
+
+def verdict_eddies(number_inelastic, err_inelastic, number_elastic, err_elastic, null_mean,
+                   sigmas):
+    """Eddies at e = 0.5 that elastic disks do not make: the eddy number (vortex number,
+    analysis.displacement.vortex_number) above its shuffled null's mean `null_mean` and above
+    the elastic control, each by > sigmas errors. One of the two: inconclusive."""
+    if not _ok(number_inelastic, err_inelastic, number_elastic, err_elastic, null_mean):
+        return INCONCLUSIVE
+    above_null = number_inelastic - null_mean > sigmas * err_inelastic
+    above_elastic = number_inelastic - number_elastic > sigmas * combined(err_inelastic,
+                                                                          err_elastic)
+    if above_null and above_elastic:
+        return REPRODUCED
+    if above_null or above_elastic:
+        return INCONCLUSIVE
+    return NOT_REPRODUCED
+
+
+def _single_timescale(weight, weight_err, weight_max, sigmas):
+    """True / False / None (cannot tell): slow-component weight below weight_max."""
+    if weight + sigmas * weight_err <= weight_max:
+        return True
+    if weight - sigmas * weight_err > weight_max:
+        return False
+    return None
+
+
+def verdict_lorentzian(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weight_a,
+                       weight_err_a, weight_b, weight_err_b, tolerance, sigmas,
+                       max_residual=0.35, weight_max=0.1):
+    """Single-disk spectra Lorentzian and indistinguishable for e = 0.5 (a) and e = 1 (b).
+
+    Lorentzian = one exponential decay of the autocorrelation: both spectrum fits good (rms
+    log residual <= max_residual) and the slow weight of a two-exponential fit of C(t)
+    <= weight_max for both (within sigmas errors). Indistinguishable: the Lorentzian times
+    agree within `tolerance` (relative) or within sigmas errors. Not reproduced when a fit is
+    bad, a slow component is clearly there, or the times clearly differ; inconclusive when the
+    slow weight's error bar straddles weight_max.
+    """
+    if not _ok(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weight_a, weight_err_a,
+               weight_b, weight_err_b):
+        return INCONCLUSIVE
+    if max(residual_a, residual_b) > max_residual:
+        return NOT_REPRODUCED
+    single = [_single_timescale(w, e, weight_max, sigmas)
+              for w, e in ((weight_a, weight_err_a), (weight_b, weight_err_b))]
+    if False in single:
+        return NOT_REPRODUCED
+    difference = abs(tau_a - tau_b)
+    same = difference <= tolerance * 0.5 * (tau_a + tau_b) or difference <= sigmas * combined(
+        err_a, err_b)
+    if not same:
+        return NOT_REPRODUCED
+    return REPRODUCED if None not in single else INCONCLUSIVE
+
+
+# ----------------------------------------------------------------------------- the table
+def fmt(value, error=None, digits=3) -> str:
+    if not isinstance(value, float) or not math.isfinite(value):
+        return str(value)
+    if error is None or not isinstance(error, float) or not math.isfinite(error):
+        return f"{value:.{digits}g}"
+    return f"{value:.{digits}g} ± {error:.2g}"
+
+
+def _rows_for(reading, paper, control, tables, t, variant=""):
+    """The claim rows of one reading for one inelastic scene `paper` (+ its elastic control)."""
+    d, s, p, x, lz = (tables[k] for k in ("dissipation", "spectra", "pdf", "displacement",
+                                          "lorentzian"))
+    sig = t["sigmas"]
+    suffix = f"_{variant}" if variant else ""
+    tag = f" [{variant}: transient {int(d[paper]['transient'])}]" if variant else ""
+    rows = []
+
+    def add(cid, claim, reading, scenes, measured, value, error, reference, verdict):
+        rows.append(dict(id=cid + suffix, claim=claim + tag, reading=reading, scenes=scenes,
+                         measured=measured, value=value, error=error, reference=reference,
+                         verdict=verdict))
+
+    dp = d[paper]
+    drift = dp["eps_second_half"] - dp["eps_first_half"]
+    drift_err = combined(dp["eps_first_half_err"], dp["eps_second_half_err"])
+    add("exponential", "E decays exponentially in n_col, one rate eps (Fig. 2)", reading, paper,
+        f"eps first / second half of the observation {fmt(dp['eps_first_half'], dp['eps_first_half_err'], 4)}"
+        f" / {fmt(dp['eps_second_half'], dp['eps_second_half_err'], 4)} (over "
+        f"{int(dp['seeds'])} seeds): drift {drift / dp['eps']:+.0%} ± {drift_err / dp['eps']:.0%}"
+        f"; min R^2 of log E vs n_col {dp['r_squared_min']:.4f}",
+        drift / dp["eps"], drift_err / dp["eps"],
+        f"relative drift between halves <= {t['eps_drift_max']:.0%}, resolved at {sig:g} sigma",
+        verdict_single_exponential(dp["eps_first_half"], dp["eps_first_half_err"],
+                                   dp["eps_second_half"], dp["eps_second_half_err"], sig,
+                                   t["eps_drift_max"]))
+    add("rate", "a mean dissipation rate eps > 0", reading, paper,
+        f"eps = {fmt(dp['eps'], dp['eps_err'], 4)} per collision; dilute limit "
+        f"(1-e^2)/(2N) = {dp['eps_dilute_limit']:.4g}",
+        dp["eps"], dp["eps_err"], f"eps > {sig:g} sigma",
+        verdict_positive_rate(dp["eps"], dp["eps_err"], sig))
+    sp = s[paper]
+    add("spectrum", "spectrum of E~ ~ 1/f^2 (Fig. 4)", reading, paper,
+        f"slope {fmt(sp['slope'], sp['slope_err'])}; shuffled-increment null "
+        f"{fmt(sp['null_slope'], sp['null_slope_err'])}; drift-aware null "
+        f"{fmt(sp['drift_null_slope'], sp['drift_null_slope_err'])}",
+        sp["slope"], sp["slope_err"], f"-2 ± {t['slope_tolerance']}",
+        verdict_slope(sp["slope"], sp["slope_err"], -2.0, t["slope_tolerance"], sig))
+    add("null", "1/f^2 is more than a random walk of independent losses (shuffled null)",
+        reading, paper, f"slope {fmt(sp['slope'], sp['slope_err'])} vs null "
+        f"{fmt(sp['null_slope'], sp['null_slope_err'])}",
+        sp["slope"] - sp["null_slope"], combined(sp["slope_err"], sp["null_slope_err"]),
+        f"differs from null by > {sig:g} sigma",
+        verdict_differs(sp["slope"], sp["slope_err"], sp["null_slope"], sp["null_slope_err"],
+                        sig))
+    add("drift_null", "1/f^2 is more than drift of eps plus a random walk (drift-aware null)",
+        reading, paper, f"slope {fmt(sp['slope'], sp['slope_err'])} vs null shuffled within "
+        f"windows of {int(sp['drift_window'])} collisions "
+        f"{fmt(sp['drift_null_slope'], sp['drift_null_slope_err'])}",
+        sp["slope"] - sp["drift_null_slope"],
+        combined(sp["slope_err"], sp["drift_null_slope_err"]),
+        f"differs from null by > {sig:g} sigma",
+        verdict_differs(sp["slope"], sp["slope_err"], sp["drift_null_slope"],
+                        sp["drift_null_slope_err"], sig))
+    if paper in p and control in p:
+        pp, pc = p[paper], p[control]
+        add("pdf", "PDF of v~_x non-Gaussian at e = 0.5, Gaussian at e = 1 (Fig. 5)", reading,
+            f"{paper}, {control}",
+            f"excess kurtosis, each snapshot's v~_x over its own rms: e=0.5 "
+            f"{fmt(pp['kurtosis_normalised'], pp['kurtosis_normalised_err'])}, e=1 "
+            f"{fmt(pc['kurtosis_normalised'], pc['kurtosis_normalised_err'])}; pooled: "
+            f"{fmt(pp['kurtosis_pooled'], pp['kurtosis_pooled_err'])} vs "
+            f"{fmt(pc['kurtosis_pooled'], pc['kurtosis_pooled_err'])}",
+            pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
+            "e=0.5 > 0 and e=1 consistent with 0 (Gaussian 0, exponential 3)",
+            verdict_non_gaussian(pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
+                                 pc["kurtosis_normalised"], pc["kurtosis_normalised_err"], sig))
+    if paper in x and control in x:
+        xp, xc = x[paper], x[control]
+        add("eddy", "eddy-like displacement field over dn = 20 x 256 (Fig. 6)", reading,
+            f"{paper}, {control}",
+            f"vortex number (angular momentum at every scale / shuffled null, null mean "
+            f"{xp['vortex_null_mean']:.2g}): e=0.5 "
+            f"{fmt(xp['vortex_number'], xp['vortex_number_err'])}, e=1 "
+            f"{fmt(xc['vortex_number'], xc['vortex_number_err'])}; cell enstrophy / null "
+            f"{fmt(xp['eddy_ratio'], xp['eddy_ratio_err'])} vs "
+            f"{fmt(xc['eddy_ratio'], xc['eddy_ratio_err'])}; coherence / null "
+            f"{fmt(xp['coherence_ratio'], xp['coherence_ratio_err'])} vs "
+            f"{fmt(xc['coherence_ratio'], xc['coherence_ratio_err'])}",
+            xp["vortex_number"], xp["vortex_number_err"],
+            f"vortex number above its null and the e = 1 control by > {sig:g} sigma",
+            verdict_eddies(xp["vortex_number"], xp["vortex_number_err"], xc["vortex_number"],
+                           xc["vortex_number_err"], xp["vortex_null_mean"], sig))
+    if paper in lz and control in lz:
+        lp, lc = lz[paper], lz[control]
+        add("lorentzian", "single-disk spectrum Lorentzian, same for e = 0.5 and e = 1",
+            reading, f"{paper}, {control}",
+            f"v_x / sqrt(E/N): Lorentzian tau e=0.5 {fmt(lp['tau'], lp['tau_err'])}, e=1 "
+            f"{fmt(lc['tau'], lc['tau_err'])} collisions (raw v~_x: {lp['tau_raw']:.3g} / "
+            f"{lc['tau_raw']:.3g}); autocorrelation tau {lp['tau_acf']:.3g} / "
+            f"{lc['tau_acf']:.3g}; slow component of C(t): weight "
+            f"{fmt(lp['slow_weight'], lp['slow_weight_err'], 2)} (tau {lp['tau_slow']:.3g}) vs "
+            f"{fmt(lc['slow_weight'], lc['slow_weight_err'], 2)}",
+            lp["tau"] - lc["tau"], combined(lp["tau_err"], lc["tau_err"]),
+            f"one time scale (slow weight <= {t['slow_weight_max']:g}) and tau equal within "
+            f"{t['tau_tolerance']:.0%} or {sig:g} sigma",
+            verdict_lorentzian(lp["tau"], lp["tau_err"], lc["tau"], lc["tau_err"],
+                               lp["rms_log_residual"], lc["rms_log_residual"],
+                               lp["slow_weight"], lp["slow_weight_err"], lc["slow_weight"],
+                               lc["slow_weight_err"], t["tau_tolerance"], sig,
+                               weight_max=t["slow_weight_max"]))
+    return rows
+
+
+def build_rows(readings, tables, thresholds):
+    """Rows of the claims table: for every reading, the paper's protocol (scene `paper`), then,
+    if the reading names one, the same claims for the `stationary` scene (a longer transient,
+    same observation).
+
+    readings: {reading: {paper, control[, stationary]}}; tables: {"dissipation", "spectra",
+    "pdf", "displacement", "lorentzian"} -> {scene: row dict}; thresholds: config `claims:`.
+    Row keys: id, claim, reading, scenes, measured, value, error, reference, verdict.
+    """
+    rows = []
+    for reading, pair in readings.items():
+        rows += _rows_for(reading, pair["paper"], pair["control"], tables, thresholds)
+        if pair.get("stationary"):
+            rows += _rows_for(reading, pair["stationary"], pair["control"], tables, thresholds,
+                              variant="stationary")
+    return rows
+
+
+def markdown(rows) -> str:
+    out = ["# Claims of Taguchi & Takayasu (1995) and what this reproduction measured", "",
+           "Generated by the `claims` rule from results/tables/*.csv; do not edit.", "",
+           "| claim | reading | measured | criterion | verdict |",
+           "| --- | --- | --- | --- | --- |"]
+    for r in rows:
+        out.append(f"| {r['claim']} | {r['reading']} | {r['measured']} | {r['reference']} "
+                   f"| **{r['verdict']}** |")
+    return "\n".join(out) + "\n"

@@ -1,0 +1,388 @@
+"""Bad input gets one clear line naming the key, the value and what is allowed; a failing
+job leaves earlier results intact; a damaged run file is re-simulated on the next run.
+
+Config checks: src/edmd/config_check.py (called from workflow/rules/common.smk).
+CLI checks: the options not already covered by tests/test_cli.py.
+"""
+
+import copy
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+
+from edmd.config_check import ConfigError, check_config
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
+CI = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
+PAPER = yaml.safe_load((ROOT / "config/config.yaml").read_text())
+
+
+def test_the_shipped_configs_pass():
+    for config in (CI, PAPER):
+        checked = check_config(copy.deepcopy(config), SCHEMA)
+        assert checked["scenes"]["paper_tight"]["normal_restitution"] == 1.0  # a default
+
+
+def test_defaults_are_those_snakemake_validate_fills_in():
+    from snakemake.utils import validate
+
+    ours, theirs = copy.deepcopy(CI), copy.deepcopy(CI)
+    check_config(ours, SCHEMA)
+    validate(theirs, str(SCHEMA))
+    assert ours == theirs
+
+
+def setter(path, value):
+    """A mutation of the CI config: set the value at a dotted path (None deletes the key)."""
+    keys = path.split(".")
+
+    def mutate(config):
+        node = config
+        for key in keys[:-1]:
+            node = node.setdefault(key, {})
+        if value is None:
+            del node[keys[-1]]
+        else:
+            node[keys[-1]] = value
+
+    return mutate
+
+
+def rename(path, new):
+    keys = path.split(".")
+
+    def mutate(config):
+        node = config
+        for key in keys[:-1]:
+            node = node[key]
+        node[new] = node.pop(keys[-1])
+
+    return mutate
+
+
+def both(*mutations):
+    def mutate(config):
+        for m in mutations:
+            m(config)
+
+    return mutate
+
+
+T = "scenes.paper_tight"
+L = "scenes.paper_literal"
+BAD_CONFIGS = [
+    # ranges of the collision rule
+    (setter(f"{T}.tangential_restitution", 1.5),
+     [f"{T}.tangential_restitution = 1.5", "in [0, 1]"]),
+    (setter(f"{T}.tangential_restitution", -0.1),
+     [f"{T}.tangential_restitution = -0.1", "in [0, 1]"]),
+    (setter(f"{T}.normal_restitution", 0),
+     [f"{T}.normal_restitution = 0", "(0, 1]"]),
+    (setter(f"{T}.normal_restitution", 1.2),
+     [f"{T}.normal_restitution = 1.2", "(0, 1]"]),
+    (setter(f"{T}.tangential_restitution", float("nan")),
+     [f"{T}.tangential_restitution = nan", "finite"]),
+    # geometry
+    (setter(f"{T}.phi", 1.0), [f"{T}.phi = 1.0", "> 1 for the tight geometry"]),
+    (setter(f"{T}.phi", 0.8), [f"{T}.phi = 0.8", ">= 1"]),
+    (both(setter(f"{L}.ly", 2), setter(f"{L}.phi", 1.1)),
+     [f"{L}.phi = 1.1", ">= 1.155", "ly = 2", "hold ly rows"]),
+    (setter(f"{T}.geometry", "square"),
+     [f"{T}.geometry = 'square'", "one of tight, literal"]),
+    (setter(f"{T}.geometry", "tigth"), [f"{T}.geometry", "did you mean 'tight'"]),
+    (both(setter(f"{L}.boundary", "periodic")),
+     [f"{L}.boundary = 'periodic'", "walls for the literal geometry"]),
+    (both(setter(f"{T}.boundary", "periodic"), setter(f"{T}.ly", 7)),
+     [f"{T}.ly = 7", "even for a periodic tight lattice"]),
+    # integers
+    (setter(f"{T}.lx", 0), [f"{T}.lx = 0", "positive integer"]),
+    (setter(f"{T}.ly", 1), [f"{T}.ly = 1", ">= 2"]),
+    (setter(f"{T}.seeds", 4.0), [f"{T}.seeds = 4.0", "an integer"]),
+    (setter(f"{T}.seeds", 0), [f"{T}.seeds = 0", "positive integer"]),
+    (setter(f"{T}.seeds", True), [f"{T}.seeds = True", "an integer"]),
+    (setter(f"{T}.first_seed", -1), [f"{T}.first_seed = -1", ">= 0"]),
+    (setter("seeds_per_job", 0), ["seeds_per_job = 0", "positive integer"]),
+    (setter("seeds_per_job", "all"), ["seeds_per_job = 'all'", "an integer"]),
+    (setter(f"{T}.collisions", 0), [f"{T}.collisions = 0", "positive integer"]),
+    (setter(f"{T}.count_walls", "yes"), [f"{T}.count_walls = 'yes'", "true or false"]),
+    # lengths and sampling
+    (setter(f"{T}.transient", 300000),
+     [f"{T}.transient = 300000", "<= 100 x collisions = 256000"]),
+    (setter(f"{T}.transient", -5), [f"{T}.transient = -5", ">= 0"]),
+    (both(setter(f"{T}.collisions", 1000), setter(f"{T}.observables.snapshots.every", 32)),
+     [f"{T}.collisions = 1000", ">= 1200", "analysis.spectrum.fit_bins = 12",
+      "120 samples"]),
+    (setter(f"{T}.observables.snapshots.every", 5000),
+     [f"{T}.observables.snapshots.every = 5000", "<= collisions = 2560"]),
+    (setter(f"{T}.observables.snapshots.every", 256),
+     [f"{T}.collisions = 2560", ">= 5120", "analysis.displacement.lag_snapshots = 20"]),
+    (setter(f"{T}.observables.energy.stride", 4),
+     ["analysis.spectrum.sample_every = 10", "multiple of", "energy.stride = 4"]),
+    (setter(f"{T}.observables.energy.stride", 7),
+     [f"{T}.observables.energy.stride = 7", "divisor of transient = 1280"]),
+    (setter("analysis.dissipation.windows", 100),
+     ["scenes.elastic_tight.collisions = 2560", "analysis.dissipation.windows = 100"]),
+    (setter(f"{T}.observables.traces.disks", 65),
+     [f"{T}.observables.traces.disks = 65", "lx * ly = 64"]),
+    (setter("analysis.lorentzian.segment", 1024),
+     [f"{T}.collisions = 2560", "analysis.lorentzian.segment = 1024"]),
+    (setter("analysis.displacement.grid", 9),
+     ["analysis.displacement.grid = 9", "<= lx = 8"]),
+    (setter("analysis.spectrum.window", "hamming"),
+     ["analysis.spectrum.window = 'hamming'", "one of hann, boxcar"]),
+    (setter("analysis.spectrum.sample_every", 0),
+     ["analysis.spectrum.sample_every = 0", "positive integer"]),
+    (setter("analysis.pdf.range", 0), ["analysis.pdf.range = 0", "> 0"]),
+    (setter("analysis.pdf.bins", 3), ["analysis.pdf.bins = 3", ">= 5"]),
+    (setter("claims.fit_quality_min", 1.5), ["claims.fit_quality_min = 1.5", "in [0, 1]"]),
+    (setter("claims.sigmas", -1), ["claims.sigmas = -1", "> 0"]),
+    (setter("figures.billiard.phi", 1.0), ["figures.billiard.phi = 1.0", "> 1"]),
+    (setter("figures.box.phi_dense", 1.5),
+     ["figures.box.phi_expanded = 1.3", ">= figures.box.phi_dense = 1.5"]),
+    # unknown keys, at every level, with the nearest valid name
+    (rename(f"{T}.collisions", "colisions"),
+     [f"{T}.colisions: unknown key", "did you mean 'collisions'"]),
+    (rename("seeds_per_job", "seed_per_job"),
+     ["seed_per_job: unknown key", "did you mean 'seeds_per_job'"]),
+    (rename(f"{T}.observables.snapshots", "snapshot"),
+     [f"{T}.observables.snapshot: unknown key", "did you mean 'snapshots'"]),
+    (rename(f"{T}.observables.traces.every", "evry"),
+     [f"{T}.observables.traces.evry: unknown key", "did you mean 'every'"]),
+    (setter("analysis.spectrum.samples_every", 10),
+     ["analysis.spectrum.samples_every: unknown key", "did you mean 'sample_every'"]),
+    (setter("claim", {"sigmas": 2}), ["claim: unknown key", "did you mean 'claims'"]),
+    (rename("readings.tight", "tihgt"),
+     ["readings.tihgt: unknown key", "did you mean 'tight'"]),
+    # readings and scenes
+    (setter("readings.tight.paper", "paper_tihgt"),
+     ["readings.tight.paper = 'paper_tihgt'", "no such scene", "did you mean 'paper_tight'"]),
+    (setter("readings.tight.control", "elastic_literal"),
+     ["readings.tight.control = 'elastic_literal'", "geometry 'literal'"]),
+    (setter("scenes.elastic_tight.tangential_restitution", 0.9),
+     ["scenes.elastic_tight.tangential_restitution = 0.9", "must be elastic"]),
+    (setter(f"{T}.tangential_restitution", 1.0),
+     [f"{T}.tangential_restitution = 1.0", "must dissipate"]),
+    (setter(f"{T}.observables.energy", None),
+     [f"{T}.observables: must record energy"]),
+    (setter("readings.tight.papr", "paper_tight"),
+     ["readings.tight.papr: unknown key", "did you mean 'paper'"]),
+    (setter("readings.tight.paper", None), ["readings.tight.paper: missing (required)"]),
+    (setter("scenes.bad-name", {}), ["scenes.bad-name: bad name"]),
+    (setter("scenes", ["paper_tight"]), ["scenes = ['paper_tight']", "a mapping"]),
+]
+
+
+@pytest.mark.parametrize("mutate, words", BAD_CONFIGS,
+                         ids=[" ".join(w[:1]) for _, w in BAD_CONFIGS])
+def test_bad_config_is_one_line_naming_key_value_and_allowed(mutate, words):
+    config = copy.deepcopy(CI)
+    mutate(config)
+    with pytest.raises(ConfigError) as info:
+        check_config(config, SCHEMA)
+    message = str(info.value)
+    assert "\n" not in message
+    for word in words:
+        assert word in message, message
+
+
+def test_at_least_25_bad_configs():
+    assert len(BAD_CONFIGS) >= 25
+
+
+# ----------------------------------------------------------------------------- through snakemake
+def snakemake(*args, cwd=ROOT, timeout=600):
+    env = {**os.environ, "PYTHONPATH": str(Path(cwd) / "src")}
+    return subprocess.run([sys.executable, "-m", "snakemake", *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def pick(*firsts):
+    return [(m, w) for m, w in BAD_CONFIGS if w[0] in firsts]
+
+
+@pytest.mark.parametrize("mutate, words", pick(
+    f"{T}.tangential_restitution = 1.5", f"{T}.phi = 1.0", f"{T}.collisions = 1000",
+    f"{T}.colisions: unknown key", "readings.tight.paper = 'paper_tihgt'"))
+def test_snakemake_rejects_a_bad_config_at_parse_time_in_one_line(tmp_path, mutate, words):
+    config = copy.deepcopy(CI)
+    mutate(config)
+    path = tmp_path / "bad.yaml"
+    path.write_text(yaml.safe_dump(config))
+    result = snakemake("-n", "--configfile", str(path))
+    assert result.returncode != 0
+    out = result.stdout + result.stderr
+    assert "Traceback" not in out and "File \"" not in out, out
+    lines = [line for line in out.splitlines() if line.startswith("Config error: ")]
+    assert len(lines) == 1, out
+    for word in words:
+        assert word in lines[0]
+
+
+# ----------------------------------------------------------------------------- CLI options
+EDMD = [sys.executable, "-m", "edmd.cli"]
+
+# tests/test_cli.py covers --phi 0.9, --e 1.5, --r 0, --collisions 0, --geometry, --boundary,
+# --phi x, --trace-every without disks, a disk out of range and a late --snapshot-start.
+BAD_OPTIONS = [
+    (["--seed", "-1"], ["--seed = -1", "non-negative integer"]),
+    (["--seed", "x"], ["--seed", "invalid int value: 'x'"]),
+    (["--lx", "0"], ["--lx = 0", "positive integer"]),
+    (["--lx", "2.5"], ["--lx", "invalid int value: '2.5'"]),
+    (["--ly", "0"], ["--ly = 0", "positive integer"]),
+    (["--collisions", "1.5"], ["--collisions", "invalid int value"]),
+    (["--geometry", "random", "--n-disks", "0"], ["--n-disks = 0", "positive integer"]),
+    (["--geometry", "random", "--area-fraction", "0.9"], ["--area-fraction = 0.9", "(0, 0.5]"]),
+    (["--geometry", "literal", "--boundary", "periodic"],
+     ["--boundary = 'periodic'", "walls for the literal geometry"]),
+    (["--boundary", "periodic", "--ly", "3"], ["--ly = 3", "even"]),
+    (["--log-energy-stride", "-1"], ["--log-energy-stride = -1", "non-negative integer"]),
+    (["--snapshot-every", "-3"], ["--snapshot-every = -3", "non-negative integer"]),
+    (["--segment-collisions", "-5"], ["--segment-collisions = -5", "non-negative integer"]),
+    (["--renormalise-log-drop", "0"], ["--renormalise-log-drop = 0.0", "(0, 200]"]),
+    (["--trace-every", "5", "--trace-disks", "1", "--trace-start", "99999"],
+     ["--trace-start = 99999", "smaller than collisions"]),
+    (["--trace-every", "3", "--trace-disks", "-1"], ["--trace-disks contains -1", "[0, 255]"]),
+    (["--phi", "nan"], ["--phi = nan", "finite"]),
+    (["--phi", "inf"], ["--phi = inf", "finite"]),
+    (["--phi", "1.0"], ["--phi = 1.0", "> 1 for the tight geometry"]),
+    (["--geometry", "literal", "--ly", "2", "--phi", "1.1"], ["--phi = 1.1", "literal height"]),
+    (["--geometry", "literal", "--phi", "0.9"], ["--phi = 0.9", ">= 1 for the literal"]),
+    (["--e", "-0.1"], ["--tangential-restitution = -0.1", "[0, 1]"]),
+    (["--e", "nan"], ["--tangential-restitution = nan", "[0, 1]"]),
+    (["--r", "1.1"], ["--normal-restitution = 1.1", "[0, 1]"]),
+    (["--count-walls", "1"], ["unrecognized arguments: 1"]),
+    (["--colisions", "100"], ["--colisions", "did you mean --collisions"]),
+    (["--checkpoint-every", "-1"], ["--checkpoint-every = -1", "> 0"]),
+]
+
+
+@pytest.mark.parametrize("args, words", BAD_OPTIONS, ids=[" ".join(a) for a, _ in BAD_OPTIONS])
+def test_bad_option_is_one_line_naming_the_option(tmp_path, args, words):
+    out = tmp_path / "x.h5"
+    result = subprocess.run([*EDMD, "simulate", *args, "--collisions", "2000", "--quiet",
+                             "--out", str(out)] if "--collisions" not in args else
+                            [*EDMD, "simulate", *args, "--quiet", "--out", str(out)],
+                            capture_output=True, text=True, timeout=60)
+    assert result.returncode != 0, result.stdout
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    for word in words:
+        assert word in lines[0], lines[0]
+    assert not out.exists()
+
+
+def test_with_test_cli_at_least_25_bad_options():
+    assert len(BAD_OPTIONS) + 10 >= 25
+
+
+# ----------------------------------------------------------------------------- a real pipeline
+def fingerprint(folder):
+    """{path: (size, mtime_ns, sha1)} of every file under `folder`."""
+    out = {}
+    for path in sorted(Path(folder).rglob("*")):
+        if path.is_file():
+            st = path.stat()
+            out[str(path.relative_to(folder))] = (st.st_size, st.st_mtime_ns,
+                                                  hashlib.sha1(path.read_bytes()).hexdigest())
+    return out
+
+
+@pytest.fixture(scope="module")
+def pipeline(tmp_path_factory):
+    """The CI config run to completion in a copy of the working tree."""
+    work = tmp_path_factory.mktemp("pipeline")
+    files = subprocess.run(["git", "ls-files", "-z", "--cached", "--others",
+                            "--exclude-standard"], cwd=ROOT, capture_output=True,
+                           text=True, check=True).stdout.split("\0")
+    for name in filter(None, files):
+        src = ROOT / name
+        if src.is_file():
+            (work / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, work / name)
+    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", cwd=work,
+                       timeout=1200)
+    assert result.returncode == 0, result.stderr[-3000:]
+    return work
+
+
+def test_a_failing_late_rule_leaves_earlier_results_intact(pipeline):
+    work = pipeline
+    before = fingerprint(work / "results")
+    script = work / "workflow/scripts/claims.py"
+    original = script.read_text()
+    try:
+        # The claims step (the last rule) breaks; the code trigger reruns only it.
+        script.write_text("raise RuntimeError('claims broken on purpose')\n" + original)
+        result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", cwd=work)
+        assert result.returncode != 0
+        assert "claims" in result.stderr
+        after = fingerprint(work / "results")
+        claims = {"tables/claims.csv", "tables/claims.md"}
+        for path, print_ in before.items():
+            if path in claims or path.startswith("logs/"):
+                continue
+            assert after.get(path) == print_, f"{path} was changed or deleted"
+        assert not claims & set(after), "the failing job's outputs should be removed"
+    finally:
+        script.write_text(original)
+    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", cwd=work)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert fingerprint(work / "results")["tables/claims.csv"][2] == before["tables/claims.csv"][2]
+
+
+def test_a_damaged_run_file_is_named_and_resimulated(pipeline):
+    work = pipeline
+    claims = (work / "results/tables/claims.csv").read_bytes()
+    batch = sorted((work / "results/runs/paper_tight").iterdir())[0]
+    victim = sorted(batch.glob("seed*.h5"))[1]
+    victim.write_bytes(victim.read_bytes()[:2000])  # truncated
+    others = {p: fingerprint(p) for p in (work / "results/runs").glob("*/*") if p != batch}
+
+    result = snakemake("--cores", "1", "--configfile", "config/ci.yaml", "--forcerun",
+                       "dissipation", cwd=work)
+    assert result.returncode != 0
+    rel = victim.relative_to(work)
+    lines = [line for line in result.stderr.splitlines() if line.startswith("edmd: damaged")]
+    assert lines and str(rel) in lines[0] and "truncated or corrupt" in lines[0], result.stderr
+    assert "run snakemake again" in lines[0]
+    assert not batch.exists(), "the damaged batch should be removed for re-simulation"
+    for folder, print_ in others.items():
+        assert fingerprint(folder) == print_, f"{folder} was touched"
+
+    # The same command again: the batch is simulated anew, then everything downstream.
+    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", "--forcerun",
+                       "dissipation", cwd=work)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert victim.exists()
+    assert (work / "results/tables/claims.csv").read_bytes() == claims
+
+
+def test_progress_writes_periodic_lines_when_not_on_a_terminal():
+    import io
+
+    from edmd.runner import Progress
+
+    stream = io.StringIO()  # no isatty: a rule log
+    progress = Progress(1000, "seed 3: ", stream, every_s=0.0)
+    for done in (250, 500, 1000):
+        progress(done, final=done == 1000)
+    lines = stream.getvalue().splitlines()
+    assert len(lines) == 3 and "\r" not in stream.getvalue()
+    assert lines[0].startswith("seed 3: 250/1000 collisions (25%)")
+    assert "/s" in lines[0] and "s left" in lines[0]
+
+
+def test_the_simulate_rule_reports_progress_into_its_log(pipeline):
+    script = (ROOT / "workflow/scripts/simulate.py").read_text()
+    assert "Progress(" in script and "log" in script
+    logs = list((pipeline / "results/logs/simulate").rglob("*.log"))
+    assert logs
+    text = "\n".join(p.read_text() for p in logs)
+    assert "collisions in" in text  # one line per finished seed

@@ -1,0 +1,29 @@
+"""Benchmark 3: engine throughput (disk-disk collisions per CPU second) against N and area
+fraction, the event-queue designs against each other and the brute-force ratio, all measured
+by `edmd.bench` (the engine's benchmark module); this script only collects and draws them."""
+
+import sys
+
+from edmd import bench
+from edmd.accuracy import plain
+from edmd.plots import save
+from edmd.plots.benchmarks import engine_figure
+from script_common import redirect_output
+
+redirect_output(snakemake)
+p = snakemake.params
+sys.path.insert(0, "tests")
+from reference_engine import brute_force  # noqa: E402  (the tests' O(N^2) engine)
+
+rows = [dict(table="throughput", **r)
+        for r in bench.engine_throughput(p.n_values, p.area_fractions)]
+rows += [dict(table="queue", **r) for r in bench.queue_comparison(p.queue_n, (0.72,),
+                                                                 tuple(p.queues))]
+rows.append(dict(table="brute_force", **bench.brute_force_throughput(
+    brute_force, collisions=p.brute_force_collisions)))
+rows = [plain(r) for r in rows]
+bench.write_rows(rows, snakemake.output.table)
+for row in rows:
+    print({k: row[k] for k in row if k in ("table", "N", "area_fraction", "queue",
+                                           "collisions_per_cpu_second", "speedup")})
+save(engine_figure(rows), snakemake.output.figure)
