@@ -67,13 +67,9 @@ def fit_lorentzian(f, P, P_err=None, fmin=None, fmax=None) -> dict:
     """
     from scipy.optimize import curve_fit  # lazy: keep package import cheap
 
-    f = np.asarray(f, dtype=float)
-    P = np.asarray(P, dtype=float)
-    keep = (f > 0) & (P > 0)
-    if fmin is not None:
-        keep &= f >= fmin
-    if fmax is not None:
-        keep &= f <= fmax
+    from .spectra import fit_range
+
+    f, P, keep = fit_range(f, P, fmin, fmax)
     fk, lp = f[keep], np.log(P[keep])
     if fk.size < 3:
         raise ValueError("need at least 3 positive frequencies to fit a Lorentzian")

@@ -56,6 +56,18 @@ def power_spectrum(segments, dt: float = 1.0, window="hann"):
     return f, mean, sem
 
 
+def fit_range(f, P, fmin=None, fmax=None):
+    """(f, P, mask) with mask selecting f > 0, P > 0 and fmin <= f <= fmax (None: open)."""
+    f = np.asarray(f, dtype=float)
+    P = np.asarray(P, dtype=float)
+    keep = (f > 0) & (P > 0)
+    if fmin is not None:
+        keep &= f >= fmin
+    if fmax is not None:
+        keep &= f <= fmax
+    return f, P, keep
+
+
 def log_binned_spectrum(f, P, fmin=None, fmax=None, n_bins: int = 12, P_err=None):
     """Average log10 P in bins equally spaced in log10 f over [fmin, fmax] (f > 0 only).
 
@@ -66,13 +78,7 @@ def log_binned_spectrum(f, P, fmin=None, fmax=None, n_bins: int = 12, P_err=None
     log10 P about the bin means, pooled over all bins, divided by sqrt(m).
     Empty bins are dropped. Returns (log10_f, log10_P, log10_P_err, counts).
     """
-    f = np.asarray(f, dtype=float)
-    P = np.asarray(P, dtype=float)
-    keep = (f > 0) & (P > 0)
-    if fmin is not None:
-        keep &= f >= fmin
-    if fmax is not None:
-        keep &= f <= fmax
+    f, P, keep = fit_range(f, P, fmin, fmax)
     if keep.sum() < 3:
         raise ValueError("fewer than 3 positive frequencies in the fit range")
     lf, lp = np.log10(f[keep]), np.log10(P[keep])
