@@ -31,16 +31,32 @@ TABLES = "results/tables"
 FIGURES = "results/figures"
 LOGS = "results/logs"
 
+# In the order figure jobs take them (figure_jobs): first the figures that need no analysis
+# or only the energy series (dissipation), then those of the later stages; so with two jobs
+# the first draws while the second core still runs the other analysis stages.
 FIGURE_NAMES = [
     "fig1_box",
+    "fig7_billiard",
     "fig2_energy",
     "fig3_scaled_energy",
     "fig4_spectrum",
     "fig5_pdf",
     "fig6_displacement",
-    "fig7_billiard",
     "figS1_lorentzian",
 ]
+
+
+def figure_jobs():
+    """{job name: figures}: FIGURE_NAMES cut into config figure_jobs consecutive, near-equal
+    parts; a job of one figure is named after that figure, others figures_<k>."""
+    n = min(config["figure_jobs"], len(FIGURE_NAMES))
+    size, extra = divmod(len(FIGURE_NAMES), n)
+    jobs, start = {}, 0
+    for k in range(n):
+        names = FIGURE_NAMES[start : start + size + (k < extra)]
+        start += len(names)
+        jobs[names[0] if len(names) == 1 else f"figures_{k + 1}"] = names
+    return jobs
 
 
 # ----------------------------------------------------------------------------- package code
@@ -206,3 +222,13 @@ def report_figure(name, caption):
 
 def all_figures():
     return expand(f"{FIGURES}/{{name}}.{{ext}}", name=FIGURE_NAMES, ext=["pdf", "png"])
+
+
+def figure_job_inputs(names):
+    """Named inputs of a figure job: every file of its figures, keyed <figure>_<key>."""
+    files = {
+        f"{name}_{key}": paths
+        for name in names
+        for key, paths in FIGURE_INPUTS[name].items()
+    }
+    return lambda wildcards: files

@@ -1,157 +1,68 @@
-# One job per figure; each asks only for the analysis files of the scenes it shows.
-# Restyling a figure reruns that figure alone, never a simulation.
+# Figures are drawn by config figure_jobs jobs (one Python process each, a rule figures_<k>
+# per job; a job of one figure is named after it). Measured: the imports, the preamble and
+# matplotlib's first draw cost a second per process, a figure 0.3-1 s, so one job per core
+# is fastest locally; figure_jobs: 8 gives one job per figure (a restyled figure then reruns
+# alone). Each figure still has one function in src/edmd/plots/ and one PDF + PNG pair.
 
-
-rule fig1_box:
-    input:
-        code=PLOTS_SRC + package_files("geometry.py", "model.py"),
-    output:
-        report_figure("fig1_box", "fig1"),
-    log:
-        f"{LOGS}/figures/fig1_box.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        box=config["figures"]["box"],
-    script:
-        "../scripts/fig1_box.py"
-
-
-rule fig2_energy:
-    input:
-        series=expand(analysis_file("{scene}", "energy.npz"), scene=PAPER_SCENES),
-        code=PLOTS_SRC,
-    output:
-        report_figure("fig2_energy", "fig2"),
-    log:
-        f"{LOGS}/figures/fig2_energy.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        scenes=scene_infos(PAPER_SCENES),
-    script:
-        "../scripts/fig2_energy.py"
-
-
-rule fig3_scaled_energy:
-    input:
-        series=expand(analysis_file("{scene}", "energy.npz"), scene=PAPER_SCENES),
-        code=PLOTS_SRC,
-    output:
-        report_figure("fig3_scaled_energy", "fig3"),
-    log:
-        f"{LOGS}/figures/fig3_scaled_energy.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        scenes=scene_infos(PAPER_SCENES),
-    script:
-        "../scripts/fig3_scaled_energy.py"
-
-
-rule fig4_spectrum:
-    input:
-        spectra=expand(analysis_file("{scene}", "spectrum.npz"), scene=SPECTRUM_SCENES),
-        code=PLOTS_SRC,
-    output:
-        report_figure("fig4_spectrum", "fig4"),
-    log:
-        f"{LOGS}/figures/fig4_spectrum.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        scenes=scene_infos(SPECTRUM_SCENES),
-    script:
-        "../scripts/fig4_spectrum.py"
-
-
-rule fig5_pdf:
-    input:
-        pdfs=expand(analysis_file("{scene}", "pdf.npz"), scene=SNAPSHOT_SCENES),
-        code=PLOTS_SRC,
-    output:
-        report_figure("fig5_pdf", "fig5"),
-    log:
-        f"{LOGS}/figures/fig5_pdf.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        scenes=scene_infos(SNAPSHOT_SCENES),
-        readings=readings_params(),
-    script:
-        "../scripts/fig5_pdf.py"
-
-
-rule fig6_displacement:
-    input:
+# What each figure reads (named inputs <figure>_<key> of its job) and its params.
+FIGURE_INPUTS = {
+    "fig1_box": dict(code=package_files("geometry.py", "model.py")),
+    "fig2_energy": dict(
+        series=expand(analysis_file("{scene}", "energy.npz"), scene=PAPER_SCENES)
+    ),
+    "fig3_scaled_energy": dict(
+        series=expand(analysis_file("{scene}", "energy.npz"), scene=PAPER_SCENES)
+    ),
+    "fig4_spectrum": dict(
+        spectra=expand(analysis_file("{scene}", "spectrum.npz"), scene=SPECTRUM_SCENES)
+    ),
+    "fig5_pdf": dict(
+        pdfs=expand(analysis_file("{scene}", "pdf.npz"), scene=SNAPSHOT_SCENES)
+    ),
+    "fig6_displacement": dict(
         fields=expand(
             analysis_file("{scene}", "displacement.npz"), scene=SNAPSHOT_SCENES
-        ),
-        code=PLOTS_SRC,
-    output:
-        report_figure("fig6_displacement", "fig6"),
-    log:
-        f"{LOGS}/figures/fig6_displacement.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        scenes=scene_infos(SNAPSHOT_SCENES),
-        readings=readings_params(),
-    script:
-        "../scripts/fig6_displacement.py"
+        )
+    ),
+    "fig7_billiard": dict(code=package_files("analysis/billiard.py")),
+    "figS1_lorentzian": dict(
+        spectra=expand(analysis_file("{scene}", "lorentzian.npz"), scene=TRACE_SCENES)
+    ),
+}
+FIGURE_PARAMS = {
+    "fig1_box": dict(box=config["figures"]["box"]),
+    "fig2_energy": dict(scenes=scene_infos(PAPER_SCENES)),
+    "fig3_scaled_energy": dict(scenes=scene_infos(PAPER_SCENES)),
+    "fig4_spectrum": dict(scenes=scene_infos(SPECTRUM_SCENES)),
+    "fig5_pdf": dict(scenes=scene_infos(SNAPSHOT_SCENES), readings=readings_params()),
+    "fig6_displacement": dict(
+        scenes=scene_infos(SNAPSHOT_SCENES), readings=readings_params()
+    ),
+    "fig7_billiard": dict(billiard=config["figures"]["billiard"]),
+    "figS1_lorentzian": dict(
+        scenes=scene_infos(TRACE_SCENES), readings=readings_params()
+    ),
+}
 
 
-rule fig7_billiard:
-    input:
-        code=PLOTS_SRC + package_files("analysis/billiard.py"),
-    output:
-        report_figure("fig7_billiard", "fig7"),
-    log:
-        f"{LOGS}/figures/fig7_billiard.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        billiard=config["figures"]["billiard"],
-    script:
-        "../scripts/fig7_billiard.py"
+for job, names in figure_jobs().items():
 
-
-rule figS1_lorentzian:
-    input:
-        spectra=expand(analysis_file("{scene}", "lorentzian.npz"), scene=TRACE_SCENES),
-        code=PLOTS_SRC,
-    output:
-        report_figure("figS1_lorentzian", "figS1"),
-    log:
-        f"{LOGS}/figures/figS1_lorentzian.log",
-    conda:
-        "../envs/edmd.yaml"
-    resources:
-        runtime=10,
-        mem_mb=2000,
-    params:
-        scenes=scene_infos(TRACE_SCENES),
-        readings=readings_params(),
-    script:
-        "../scripts/figS1_lorentzian.py"
+    rule:
+        name:
+            job
+        input:
+            unpack(figure_job_inputs(names)),
+            code=PLOTS_SRC,
+        output:
+            [report_figure(name, name.split("_")[0]) for name in names],
+        log:
+            f"{LOGS}/figures/{job}.log",
+        conda:
+            "../envs/edmd.yaml"
+        resources:
+            runtime=10,
+            mem_mb=2000,
+        params:
+            figures={name: FIGURE_PARAMS[name] for name in names},
+        script:
+            "../scripts/figures.py"

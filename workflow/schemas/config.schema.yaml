@@ -16,6 +16,15 @@ properties:
       Seeds simulated one after another in one job. Large values make a local rebuild
       fast (one process pays its imports once); 1 gives one job per seed for a cluster.
 
+  figure_jobs:
+    type: integer
+    minimum: 1
+    default: 2
+    description: >
+      Jobs (Python processes) that draw the eight figures, each a consecutive share of
+      them. One job per core is fastest locally (a process costs about a second of
+      imports); 8 gives one job per figure, so restyling one figure redraws it alone.
+
   readings:
     type: object
     description: >

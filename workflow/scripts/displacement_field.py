@@ -11,14 +11,12 @@ import numpy as np
 from edmd.analysis.displacement import (
     coarse_grained_field,
     coarse_grained_vorticity,
-    coherence,
+    coherence_null,
     displacement_field,
     eddy_strength,
-    shuffled_null,
     vortex_number,
 )
-from edmd.io import read_run
-from script_common import mean_and_error, output_for, redirect_output, run_files, write_csv
+from script_common import load_runs, mean_and_error, output_for, redirect_output, write_csv
 
 redirect_output(snakemake)
 p = snakemake.params
@@ -26,23 +24,22 @@ rng = np.random.default_rng(19950102)
 summary = []
 for scene, info in p.scenes.items():
     per_seed, example = [], None
-    for path in run_files(snakemake, scene):
-        run = read_run(path)
-        snap = run.snapshots
-        first = int(np.searchsorted(snap.n_col, info["transient"]))
-        width, height = run.box_width, run.box_height
+    runs = load_runs(snakemake, scene, ["snapshots/n_col", "snapshots/positions"],
+                     attrs=["seed", "box_width", "box_height"])
+    for run in runs:
+        n_col, positions = run["snapshots/n_col"], run["snapshots/positions"]
+        first = int(np.searchsorted(n_col, info["transient"]))
+        width, height = float(run["box_width"]), float(run["box_height"])
         cells = (p.grid, max(2, round(p.grid * height / width)))
         per_run = []
         # Non-overlapping intervals [k, k + lag] of the observation, one field each.
-        for k in range(first, len(snap.n_col) - p.lag_snapshots, p.lag_snapshots):
-            start, disp = snap.positions[k], displacement_field(
-                snap.positions[k], snap.positions[k + p.lag_snapshots])
+        for k in range(first, len(n_col) - p.lag_snapshots, p.lag_snapshots):
+            start, disp = positions[k], displacement_field(
+                positions[k], positions[k + p.lag_snapshots])
             eddy = eddy_strength(start, disp, width, height, cells, rng, n_shuffles=p.shuffles)
             vortex = vortex_number(start, disp, width, height, rng, n_shuffles=p.shuffles,
                                    levels=p.levels)
-            coh = shuffled_null(
-                lambda q, u: coherence(q, u, width, height, cells), start, disp, rng,
-                n_shuffles=p.shuffles)
+            coh = coherence_null(start, disp, width, height, cells, rng, n_shuffles=p.shuffles)
             per_run.append((vortex["number"], vortex["z_score"], vortex["level"],
                             eddy["ratio"], eddy["z_score"], coh["ratio"], vortex["null_mean"]))
             if example is None:
@@ -51,8 +48,8 @@ for scene, info in p.scenes.items():
                     positions=start, displacements=disp, box_width=width, box_height=height,
                     x_cells=xc, y_cells=yc, ux=ux, uy=uy,
                     vorticity=coarse_grained_vorticity(start, disp, width, height, cells),
-                    n_start=snap.n_col[k], n_end=snap.n_col[k + p.lag_snapshots],
-                    seed=run.spec.seed, ratio=eddy["ratio"], z_score=eddy["z_score"],
+                    n_start=n_col[k], n_end=n_col[k + p.lag_snapshots],
+                    seed=run["seed"], ratio=eddy["ratio"], z_score=eddy["z_score"],
                     vortex_number=vortex["number"], vortex_z=vortex["z_score"],
                     vortex_level=vortex["level"], vortex_ratios=vortex["ratios"],
                 )
@@ -60,7 +57,7 @@ for scene, info in p.scenes.items():
     per_seed = np.array(per_seed)  # [seeds, 7]: one mean per run, errors over runs
     (vn, vn_err), (vz, vz_err), (lvl, _), (ratio, ratio_err), (z, z_err), (coh, coh_err), (
         vnull, _) = (mean_and_error(col) for col in per_seed.T)
-    np.savez_compressed(output_for(snakemake.output.fields, scene, "displacement.npz"),
+    np.savez(output_for(snakemake.output.fields, scene, "displacement.npz"),
                         ratio_mean=ratio, ratio_err=ratio_err, ratios=per_seed[:, 3],
                         vortex_mean=vn, vortex_err=vn_err, vortex_null_mean=vnull, vortex_numbers=per_seed[:, 0],
                         **example)

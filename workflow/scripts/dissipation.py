@@ -9,17 +9,18 @@ from edmd.analysis.dissipation import (
     windowed_dissipation_rates,
 )
 from edmd.analysis.scaled import scaled_log_energy
-from edmd.io import read_run
-from script_common import output_for, redirect_output, run_files, write_csv
+from script_common import load_runs, output_for, redirect_output, write_csv
 
 redirect_output(snakemake)
 windows = snakemake.params.windows
 summary = []
 for scene, info in snakemake.params.scenes.items():
-    runs = [read_run(path) for path in run_files(snakemake, scene)]
-    stride = runs[0].energy_stride
+    runs = load_runs(snakemake, scene, ["energy/log_E"],
+                     attrs=["seed", "collisions_per_second", "energy/stride",
+                            "counters/wall_hits", "counters/disk_collisions"])
+    stride = int(runs[0]["energy/stride"])
     start = info["transient"] // stride  # first entry of the observation
-    log_E = np.array([run.log_E for run in runs])
+    log_E = np.array([run["energy/log_E"] for run in runs])
     n_col = stride * np.arange(log_E.shape[1])
     eps = np.array([dissipation_rate(row, n_start=start, stride=stride) for row in log_E])
     fits = [exponential_fit_quality(row, n_start=start, stride=stride) for row in log_E]
@@ -32,9 +33,10 @@ for scene, info in snakemake.params.scenes.items():
     eps_halves = np.array(
         [windowed_dissipation_rates(row[start:], half, stride=stride)[1][:2] for row in log_E]
     )
-    np.savez_compressed(
+    # Uncompressed: log E of a stride-1 scene does not compress, and zlib cost seconds.
+    np.savez(
         output_for(snakemake.output.series, scene, "energy.npz"),
-        seeds=np.array([run.spec.seed for run in runs]),
+        seeds=np.array([run["seed"] for run in runs]),
         n_col=n_col,
         log_E=log_E,
         log_E_scaled=np.array(
@@ -48,11 +50,11 @@ for scene, info in snakemake.params.scenes.items():
     )
     rows = []
     for run, e, fit, ew in zip(runs, eps, fits, eps_windows):
-        row = dict(seed=run.spec.seed, eps=float(e), r_squared=fit["r_squared"],
+        row = dict(seed=run["seed"], eps=float(e), r_squared=fit["r_squared"],
                    rms_residual=fit["rms_residual"],
-                   wall_hits_per_collision=run.counters["wall_hits"]
-                   / run.counters["disk_collisions"],
-                   collisions_per_second=float(run.attrs["collisions_per_second"]))
+                   wall_hits_per_collision=run["counters/wall_hits"]
+                   / run["counters/disk_collisions"],
+                   collisions_per_second=float(run["collisions_per_second"]))
         row.update({f"eps_window{k}": float(x) for k, x in enumerate(ew)})
         rows.append(row)
     write_csv(output_for(snakemake.output.runs, scene, "dissipation.csv"), rows)

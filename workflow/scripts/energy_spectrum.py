@@ -11,7 +11,7 @@ from edmd.analysis.spectra import (
     shuffled_increment_null,
     windowed_shuffled_increment_null,
 )
-from script_common import as_list, output_for, redirect_output, write_csv
+from script_common import as_list, load_npz, output_for, redirect_output, write_csv
 
 redirect_output(snakemake)
 p = snakemake.params
@@ -19,7 +19,7 @@ rng = np.random.default_rng(19950101)
 summary = []
 for scene, info in p.scenes.items():
     path = [f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0]
-    data = np.load(path)
+    data = load_npz(path, ["stride", "transient", "eps", "log_E"])
     stride = int(data["stride"])
     if p.sample_every % stride:
         raise ValueError(f"scene {scene}: spectrum.sample_every = {p.sample_every} is not a "
@@ -63,7 +63,7 @@ for scene, info in p.scenes.items():
     drift_slope, drift_slope_err = loglog_slope(f, P_drift, fmin, fmax, p.fit_bins,
                                                 P_err=P_drift_err)
     bx, by, berr, _ = log_binned_spectrum(f, P, fmin, fmax, p.fit_bins, P_err=P_err)
-    np.savez_compressed(
+    np.savez(
         output_for(snakemake.output.spectra, scene, "spectrum.npz"),
         f=f, power=P, power_err=P_err, null_power=P_null, null_power_err=P_null_err,
         slope=slope, slope_err=slope_err, null_slope=null_slope, null_slope_err=null_slope_err,

@@ -28,6 +28,54 @@ def run_files(snakemake, scene):
     return sorted(files, key=lambda f: int(re.search(r"seed(\d+)\.h5$", f).group(1)))
 
 
+def load_runs(snakemake, scene, datasets, attrs=()):
+    """Only what a stage needs from each run file of a scene, ordered by seed.
+
+    One dict per run: the named datasets ("snapshots/positions") as arrays and the named
+    attributes ("seed" of the file, "counters/wall_hits" of a group) as Python scalars.
+    Reading a few datasets with h5py directly is several times cheaper than edmd.io.read_run,
+    which loads everything. A missing, truncated or incomplete file raises
+    edmd.io.RunFileError (run_guard then removes its batch so it is simulated again).
+    """
+    return [read_datasets(path, datasets, attrs) for path in run_files(snakemake, scene)]
+
+
+def read_datasets(path, datasets, attrs=()):
+    """The named datasets and attributes of one run file (see load_runs)."""
+    import h5py
+
+    from edmd.io import RunFileError
+
+    if not os.path.exists(path):
+        raise RunFileError(f"{path}: no such run file")
+    try:
+        f = h5py.File(path, "r")
+    except OSError as err:
+        raise RunFileError(f"{path}: not a readable HDF5 file (truncated or corrupt?): {err}")
+    with f:
+        try:
+            if not f.attrs.get("complete", False):
+                raise RunFileError(f"{path}: the run did not finish (attribute 'complete' missing)")
+            out = {name: f[name][()] for name in datasets}
+            for name in attrs:
+                group, _, key = name.rpartition("/")
+                value = (f[group] if group else f).attrs[key]
+                out[name] = value.item() if hasattr(value, "item") else value
+        except (KeyError, OSError, ValueError) as err:
+            if isinstance(err, RunFileError):
+                raise
+            raise RunFileError(f"{path}: damaged or not an edmd run file: {err}") from None
+    return out
+
+
+def load_npz(path, keys=None):
+    """The arrays of an .npz file as a dict (read once: NpzFile re-reads on every access)."""
+    import numpy as np
+
+    with np.load(path) as data:
+        return {k: data[k] for k in (data.files if keys is None else keys)}
+
+
 def output_for(paths, scene, name):
     """The output among `paths` that belongs to `scene` (results/analysis/<scene>/<name>)."""
     want = os.path.join("results", "analysis", scene, name)

@@ -24,13 +24,13 @@ from edmd.analysis.lorentzian import (
     velocity_spectrum,
 )
 from edmd.analysis.scaled import energy_normalised_velocities, scaled_velocities
-from edmd.io import read_run
 from script_common import (
     as_list,
+    load_npz,
+    load_runs,
     mean_and_error,
     output_for,
     redirect_output,
-    run_files,
     write_csv,
 )
 
@@ -38,24 +38,26 @@ redirect_output(snakemake)
 p = snakemake.params
 summary = []
 for scene, info in p.scenes.items():
-    series = np.load([f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0])
+    series = load_npz([f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0],
+                      ["seeds", "eps", "n_col", "log_E"])
     raw, normalised, two_per_run = [], [], []
-    for k, (path, eps) in enumerate(zip(run_files(snakemake, scene), series["eps"])):
-        run = read_run(path)
-        if int(series["seeds"][k]) != run.spec.seed:
+    runs = load_runs(snakemake, scene, ["traces/n_col", "traces/velocities",
+                                        "traces/log_velocity_unit"], attrs=["seed", "n_disks"])
+    for k, (run, eps) in enumerate(zip(runs, series["eps"])):
+        if int(series["seeds"][k]) != run["seed"]:
             raise ValueError(f"{scene}: energy series and run files disagree on seed order")
-        tr = run.traces
-        keep = tr.n_col >= info["transient"]
-        v = scaled_velocities(tr.velocities[keep], tr.log_velocity_unit[keep],
-                              tr.n_col[keep], eps)[..., 0]  # [M, D]
+        n_col, velocities = run["traces/n_col"], run["traces/velocities"]
+        log_unit = run["traces/log_velocity_unit"]
+        keep = n_col >= info["transient"]
+        v = scaled_velocities(velocities[keep], log_unit[keep], n_col[keep], eps)[..., 0]  # [M, D]
         # Each series in units of its own rms: runs of different E~ weigh the same.
         raw.append(v / np.sqrt(np.mean(v**2, axis=0, keepdims=True)))
         # log E at the trace times (exact for stride 1; E is constant when e = r = 1).
-        log_E = np.interp(tr.n_col[keep], series["n_col"], series["log_E"][k])
-        u = energy_normalised_velocities(tr.velocities[keep], tr.log_velocity_unit[keep],
-                                         log_E, run.n_disks)[..., 0]
+        log_E = np.interp(n_col[keep], series["n_col"], series["log_E"][k])
+        u = energy_normalised_velocities(velocities[keep], log_unit[keep], log_E,
+                                         run["n_disks"])[..., 0]
         normalised.append(u)
-        dt = float(tr.n_col[1] - tr.n_col[0])
+        dt = float(n_col[1] - n_col[0])
         lags, c = autocorrelation(u, max_lag=min(len(u) // 4, int(4 * p.segment)))
         two_per_run.append(two_timescale_fit(lags * dt, c.mean(axis=0)))
     out, row = {}, dict(
@@ -80,7 +82,7 @@ for scene, info in p.scenes.items():
            for key in ("tau_fast", "tau_slow", "slow_weight")}
     for key, (m, e) in two.items():
         row[key], row[f"{key}_err"] = m, e
-    np.savez_compressed(
+    np.savez(
         output_for(snakemake.output.spectra, scene, "lorentzian.npz"),
         fit_fmax=0.1 / dt, dt=dt, series=row["series"],
         rms_log_residual=row["rms_log_residual"], slow_weight=two["slow_weight"][0],

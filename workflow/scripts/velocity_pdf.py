@@ -9,22 +9,31 @@ from edmd.analysis.pdf import (
     velocity_pdf,
 )
 from edmd.analysis.scaled import scaled_velocities
-from edmd.io import read_run
-from script_common import mean_and_error, as_list, output_for, redirect_output, run_files, write_csv
+from script_common import (
+    as_list,
+    load_npz,
+    load_runs,
+    mean_and_error,
+    output_for,
+    redirect_output,
+    write_csv,
+)
 
 redirect_output(snakemake)
 p = snakemake.params
 summary = []
 for scene, info in p.scenes.items():
-    series = np.load([f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0])
+    series = load_npz([f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0],
+                      ["eps"])
     pooled, normalised, anisotropy = [], [], []
-    for path, eps in zip(run_files(snakemake, scene), series["eps"]):
-        snap = read_run(path).snapshots
+    snaps = load_runs(snakemake, scene, ["snapshots/n_col", "snapshots/velocities",
+                                         "snapshots/log_velocity_unit"])
+    for snap, eps in zip(snaps, series["eps"]):
+        n_col = snap["snapshots/n_col"]
         # The paper's 40 snapshots every 256 collisions: those inside the observation.
-        keep = (snap.n_col >= info["transient"]) & (
-            snap.n_col < info["transient"] + info["collisions"])
-        v = scaled_velocities(snap.velocities[keep], snap.log_velocity_unit[keep],
-                              snap.n_col[keep], eps)
+        keep = (n_col >= info["transient"]) & (n_col < info["transient"] + info["collisions"])
+        v = scaled_velocities(snap["snapshots/velocities"][keep],
+                              snap["snapshots/log_velocity_unit"][keep], n_col[keep], eps)
         pooled.append(v[..., 0])
         # Each snapshot's v~_x over its own rms of v~_x (components="each": the inelastic
         # runs are anisotropic, <v_x^2> != <v_y^2>, and the PDF's shape is asked).
@@ -44,7 +53,7 @@ for scene, info in p.scenes.items():
     kn, kn_err = mean_and_error(k_norm)
     fits = compare_gaussian_exponential(pooled_units)
     fits_n = compare_gaussian_exponential(normalised)
-    np.savez_compressed(
+    np.savez(
         output_for(snakemake.output.pdfs, scene, "pdf.npz"),
         v=centres, density=density, error=error, density_normalised=density_n,
         error_normalised=error_n, gauss_sigma=fits["gaussian"]["sigma"],

@@ -94,12 +94,50 @@ def coarse_grained_vorticity(
     return _vorticity_of_grid(ux, uy, box_width / nx, box_height / ny, periodic, boundary)
 
 
+def _permutations(rng, n, n_shuffles):
+    """`n_shuffles` permutations of range(n) as rows [n_shuffles, n], drawn one by one (the
+    same random stream as a loop calling rng.permutation(n))."""
+    out = np.empty((n_shuffles, n), dtype=np.intp)
+    for k in range(n_shuffles):
+        out[k] = rng.permutation(n)
+    return out
+
+
+def _cell_sums(flat, weights, n_bins):
+    """Per-cell sums of weights [..., N] (cell index `flat` [N] of every disk): [..., n_bins].
+
+    One bincount over all leading rows at once; each cell still sums its disks in their
+    order, so every row equals np.bincount(flat, row, n_bins) bit for bit.
+    """
+    w = np.asarray(weights, dtype=float)
+    rows = int(np.prod(w.shape[:-1], dtype=int))
+    idx = (np.arange(rows)[:, None] * n_bins + flat[None, :]).ravel()
+    return np.bincount(idx, w.reshape(-1), rows * n_bins).reshape(w.shape[:-1] + (n_bins,))
+
+
 def _enstrophy_ratio(positions, displacements, box_width, box_height, nx, ny, periodic, boundary):
-    omega = coarse_grained_vorticity(
-        positions, displacements, box_width, box_height, (nx, ny), periodic, boundary
-    )
-    cell_area = (box_width / nx) * (box_height / ny)
-    return np.nanmean(omega**2) * cell_area / np.mean(np.sum(displacements**2, axis=1))
+    """Enstrophy ratio of displacements [N, 2] (a float) or of a stack [K, N, 2] ([K])."""
+    u = np.asarray(displacements, dtype=float)
+    if u.ndim == 2:
+        return _enstrophy_ratio(positions, u[None], box_width, box_height, nx, ny, periodic,
+                                boundary)[0]
+    p = np.asarray(positions, dtype=float)
+    x, y = p[:, 0], p[:, 1]
+    if periodic:
+        x, y = np.mod(x, box_width), np.mod(y, box_height)
+    dx, dy = box_width / nx, box_height / ny
+    flat = (np.clip((y / dy).astype(int), 0, ny - 1) * nx
+            + np.clip((x / dx).astype(int), 0, nx - 1))
+    counts = np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
+    k = u.shape[0]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = _cell_sums(flat, u[..., 0], nx * ny).reshape(k, ny, nx) / counts
+        uy = _cell_sums(flat, u[..., 1], nx * ny).reshape(k, ny, nx) / counts
+    omega = np.stack([_vorticity_of_grid(a, b, dx, dy, periodic, boundary)
+                      for a, b in zip(ux, uy)])
+    cell_area = dx * dy
+    mean_sq = np.array([np.nanmean(w**2) for w in omega])
+    return mean_sq * cell_area / np.array([np.mean(np.sum(row**2, axis=1)) for row in u])
 
 
 def eddy_strength(
@@ -131,9 +169,7 @@ def eddy_strength(
     u = np.asarray(displacements, dtype=float)
     args = (box_width, box_height, nx, ny, periodic, boundary)
     strength = _enstrophy_ratio(p, u, *args)
-    null = np.array(
-        [_enstrophy_ratio(p, u[rng.permutation(len(u))], *args) for _ in range(n_shuffles)]
-    )
+    null = _enstrophy_ratio(p, u[_permutations(rng, len(u), n_shuffles)], *args)
     null_mean, null_std = float(null.mean()), float(null.std(ddof=1))
     return {
         "strength": float(strength),
@@ -207,6 +243,39 @@ def coherence(positions, displacements, box_width, box_height, n_cells, periodic
     return float(np.nansum(counts * (ux**2 + uy**2)) / np.sum(u**2))
 
 
+def coherence_null(positions, displacements, box_width, box_height, n_cells, rng,
+                   n_shuffles=100, periodic=False) -> dict:
+    """`coherence` against displacements permuted among disks: the result of
+    shuffled_null(lambda q, u: coherence(q, u, ...), ...), computed for all shuffles at once.
+
+    Returns dict: value, null_mean, null_std, ratio (= value / null_mean), z_score.
+    """
+    nx, ny = _cells(n_cells)
+    p = np.asarray(positions, dtype=float)
+    u = np.asarray(displacements, dtype=float)
+    value = coherence(p, u, box_width, box_height, (nx, ny), periodic)
+    shuffled = u[_permutations(rng, len(u), n_shuffles)]  # [K, N, 2]
+    x, y = p[:, 0], p[:, 1]
+    if periodic:
+        x, y = np.mod(x, box_width), np.mod(y, box_height)
+    flat = (np.clip((y / (box_height / ny)).astype(int), 0, ny - 1) * nx
+            + np.clip((x / (box_width / nx)).astype(int), 0, nx - 1))
+    counts = np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = _cell_sums(flat, shuffled[..., 0], nx * ny).reshape(-1, ny, nx) / counts
+        uy = _cell_sums(flat, shuffled[..., 1], nx * ny).reshape(-1, ny, nx) / counts
+    null = np.array([np.nansum(counts * (a**2 + b**2)) / np.sum(s**2)
+                     for a, b, s in zip(ux, uy, shuffled)])
+    mean, std = float(null.mean()), float(null.std(ddof=1))
+    return {
+        "value": float(value),
+        "null_mean": mean,
+        "null_std": std,
+        "ratio": float(value / mean),
+        "z_score": float((value - mean) / std),
+    }
+
+
 def _scale_levels(box_width, box_height, levels):
     """Sub-box grids (nx, ny) of the vortex number: level 0 the whole box, level k ~ 2^k
     roughly square sub-boxes along the shorter side."""
@@ -219,7 +288,12 @@ def _scale_levels(box_width, box_height, levels):
 
 
 def _rotation_per_level(p, u, box_width, box_height, grids):
-    """For each grid: mean over sub-boxes of m_b l_b^2, l_b the normalised angular momentum."""
+    """For each grid: mean over sub-boxes of m_b l_b^2, l_b the normalised angular momentum.
+
+    u [N, 2] gives [levels]; a stack of displacement fields u [K, N, 2] gives [K, levels]."""
+    u = np.asarray(u, dtype=float)
+    if u.ndim == 2:
+        return _rotation_per_level(p, u[None], box_width, box_height, grids)[0]
     out = []
     for nx, ny in grids:
         ix = np.clip((p[:, 0] * nx / box_width).astype(int), 0, nx - 1)
@@ -230,12 +304,13 @@ def _rotation_per_level(p, u, box_width, box_height, grids):
         cx = np.bincount(b, p[:, 0], nx * ny) / np.maximum(m, 1)
         cy = np.bincount(b, p[:, 1], nx * ny) / np.maximum(m, 1)
         rx, ry = p[:, 0] - cx[b], p[:, 1] - cy[b]
-        ang = np.bincount(b, rx * u[:, 1] - ry * u[:, 0], nx * ny)
-        norm = np.bincount(b, np.hypot(rx, ry) * np.hypot(u[:, 0], u[:, 1]), nx * ny)
+        ang = _cell_sums(b, rx * u[..., 1] - ry * u[..., 0], nx * ny)
+        norm = _cell_sums(b, np.hypot(rx, ry) * np.hypot(u[..., 0], u[..., 1]), nx * ny)
         with np.errstate(invalid="ignore", divide="ignore"):
             ell = ang / norm
-        out.append(float(np.mean(m[ok] * ell[ok] ** 2)))
-    return np.array(out)
+        # Row by row: a reduction along axis 1 of a 2D array may add in another order.
+        out.append([np.mean(row) for row in m[ok] * ell[:, ok] ** 2])
+    return np.ascontiguousarray(np.array(out).T)  # [K, levels], C order as a stack of rows
 
 
 def vortex_number(positions, displacements, box_width, box_height, rng, n_shuffles=100,
@@ -265,10 +340,8 @@ def vortex_number(positions, displacements, box_width, box_height, rng, n_shuffl
     u = np.asarray(displacements, dtype=float)
     grids = _scale_levels(box_width, box_height, levels)
     lam = _rotation_per_level(p, u, box_width, box_height, grids)
-    null_lam = np.array([
-        _rotation_per_level(p, u[rng.permutation(len(u))], box_width, box_height, grids)
-        for _ in range(n_shuffles)
-    ])
+    null_lam = _rotation_per_level(p, u[_permutations(rng, len(u), n_shuffles)], box_width,
+                                   box_height, grids)
     scale = null_lam.mean(axis=0)
     ratios = lam / scale
     null = (null_lam / scale).max(axis=1)

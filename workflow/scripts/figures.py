@@ -1,0 +1,132 @@
+"""Draw the figures of one figure job (rule figures_<k>, config figure_jobs): one loader per figure.
+
+Each loader reads that figure's analysis files (named inputs "<figure>_<key>") and its params
+(params.figures[<figure>]) and returns the Figure from its function in edmd.plots. One process
+draws several figures: matplotlib, numpy and the script preamble are paid once per job.
+"""
+
+import os
+
+from edmd.plots import save
+from script_common import as_list, load_npz, redirect_output
+
+
+def fig1_box(inputs, p):
+    from edmd.geometry import area_fraction, box_size, lattice_positions
+    from edmd.model import RunSpec
+    from edmd.plots.box import box_figure
+
+    box = p["box"]
+
+    def state(reading, phi):
+        # Not validated: phi = 1 (the jammed packing) is drawn, never simulated.
+        spec = RunSpec(geometry=reading, lx=box["lx"], ly=box["ly"], phi=phi)
+        width, height = box_size(spec)
+        positions = lattice_positions(spec.lx, spec.ly, phi, reading, height)
+        return dict(phi=phi, positions=positions, width=width, height=height,
+                    area_fraction=area_fraction(len(positions), width, height))
+
+    return box_figure([dict(reading=reading, lx=box["lx"], ly=box["ly"],
+                            dense=state(reading, box["phi_dense"]),
+                            expanded=state(reading, box["phi_expanded"]))
+                       for reading in ("tight", "literal")])
+
+
+def fig2_energy(inputs, p):
+    from edmd.plots.energy import energy_figure
+
+    series = {}
+    for (scene, info), path in zip(p["scenes"].items(), inputs("series")):
+        d = load_npz(path, ["n_col", "log_E", "eps", "transient"])
+        series[scene] = dict(n_col=d["n_col"], log_E=d["log_E"], eps=d["eps"],
+                             transient=int(d["transient"]), info=info)
+    return energy_figure(series)
+
+
+def fig3_scaled_energy(inputs, p):
+    from edmd.plots.energy import scaled_energy_figure
+
+    series = {}
+    for (scene, info), path in zip(p["scenes"].items(), inputs("series")):
+        d = load_npz(path, ["n_col", "log_E_scaled", "transient"])
+        series[scene] = dict(n_col=d["n_col"], log_E_scaled=d["log_E_scaled"],
+                             transient=int(d["transient"]), info=info)
+    return scaled_energy_figure(series)
+
+
+def _by_scene(inputs, key, p):
+    return {scene: dict(load_npz(path), info=info)
+            for (scene, info), path in zip(p["scenes"].items(), inputs(key))}
+
+
+def _pairs(data, p):
+    """One row per geometry reading: its paper scene against its elastic control."""
+    return [dict(paper=data[pair["paper"]], control=data[pair["control"]])
+            for pair in p["readings"].values()]
+
+
+def fig4_spectrum(inputs, p):
+    from edmd.plots.spectrum import spectrum_figure
+
+    return spectrum_figure(_by_scene(inputs, "spectra", p))
+
+
+def fig5_pdf(inputs, p):
+    from edmd.plots.pdf import pdf_figure
+
+    return pdf_figure(_pairs(_by_scene(inputs, "pdfs", p), p))
+
+
+def fig6_displacement(inputs, p):
+    from edmd.plots.displacement import displacement_figure
+
+    return displacement_figure(_pairs(_by_scene(inputs, "fields", p), p))
+
+
+def fig7_billiard(inputs, p):
+    import numpy as np
+
+    from edmd.analysis.billiard import (
+        billiard_trajectory,
+        cage,
+        mean_free_path,
+        reachable_area,
+        reachable_region,
+    )
+    from edmd.plots.billiard import billiard_figure
+
+    b = p["billiard"]
+    angle = np.random.default_rng(b["seed"]).uniform(0, 2 * np.pi)
+    path = billiard_trajectory(b["phi"], (0.0, 0.0), (np.cos(angle), np.sin(angle)),
+                               b["bounces"])
+    return billiard_figure(b["phi"], cage(b["phi"]), reachable_region(b["phi"], 600),
+                           path.points, reachable_area(b["phi"]), mean_free_path(b["phi"]))
+
+
+def figS1_lorentzian(inputs, p):
+    from edmd.plots.lorentzian import lorentzian_figure
+
+    return lorentzian_figure(_pairs(_by_scene(inputs, "spectra", p), p))
+
+
+def outputs_of(name, outputs):
+    """The .pdf and .png outputs of figure `name`."""
+    return [path for path in outputs if os.path.splitext(os.path.basename(path))[0] == name]
+
+
+def main(snakemake):
+    redirect_output(snakemake)
+    for name, params in snakemake.params.figures.items():
+        def inputs(key, name=name):
+            return as_list(snakemake.input[f"{name}_{key}"])
+
+        fig = globals()[name](inputs, params)  # imports pyplot with the style's backend
+        save(fig, outputs_of(name, snakemake.output))
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
+        print(f"{name}: drawn")
+
+
+if "snakemake" in globals():
+    main(snakemake)
