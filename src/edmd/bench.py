@@ -8,6 +8,30 @@ the timed stretch. Time is kernel time only (`Simulation.wall_time`, the compile
 and, beside it, the CPU time of the calling thread over the same stretch (the machine may be
 shared, so the CPU-time rate is the steadier number). The boxes are the paper's: walls, the
 tight lattice of lx = ly = sqrt(N) disks, phi solved for the requested area fraction.
+
+Optimisation notes, round 2 (CPU-time rates, N = 256 tight phi = 1.1 walls e = 0.5, 2e6
+timed collisions, old and new kernels run alternately on a loaded 2-core machine; every
+kept change leaves record_pairs, log E, snapshots, traces and final positions bit-identical
+at N = 256 and 4096, both area fractions, and a periodic box):
+- kept: box/grid passed to predict as scalars, and one joint tree update for the two
+  colliding disks (their paths are replayed up to where they meet, the rest once).
+  N = 256: 2.04 -> 2.04-2.08 M/s (within noise); area fraction 0.39: 1.66 -> 1.69;
+  N = 10^6: 0.37-0.38 -> 0.39-0.40 M/s (+4%).
+- rejected: cell_of packing (cy << 32) | cx, to replace the division by ncx in predict
+  with a shift and a mask: no measurable gain (2.04 vs 2.04 M/s, 3 pairs) and it would
+  change the meaning of cell_of in existing checkpoints.
+- rejected: 4-ary tournament tree (same (time, disk) order, bit-identical runs, 22 MB
+  instead of 32 MB at N = 10^6, one 64-byte line per level): slower both with the numpy
+  array's default 16-byte offset (N = 256: 2.10 vs 2.23 M/s; 10^6: 0.344 vs 0.385) and
+  with the array aligned to 64 bytes (1.91 vs 1.99; 0.365 vs 0.379). The binary tree's
+  levels have addresses known in advance (no dependent loads), so fewer levels buy little
+  and the 3 matches per level cost more than the one of the binary tree.
+- instruction counts: callgrind was not usable within the round: under valgrind numba's
+  host-CPU detection differs, so the cached kernels are recompiled (a 20000-collision run
+  took 11 minutes even with NUMBA_CPU_NAME pinned and pre-cached); no difference of two
+  runs could be taken. Still 5x between N = 256 and 10^6 (target 3x): the remaining cost at
+  10^6 is the cold state of each popped disk and its neighbours (stale pops: 0.40 per
+  collision at 10^6 vs 0.26 at 256), not the queue.
 """
 
 from __future__ import annotations

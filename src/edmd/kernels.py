@@ -134,11 +134,13 @@ def pair_time(dx, dy, dvx, dvy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
+def predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt,
+            width, height, cw, ch, ncx, ncy, periodic,
             ev_time, ev_kind, ev_partner, ev_pcount):
-    """Find disk i's earliest event after time t (disk i must be at time t)."""
-    width, height, cw, ch = box[0], box[1], box[2], box[3]
-    ncx, ncy, periodic = grid[0], grid[1], grid[2]
+    """Find disk i's earliest event after time t (disk i must be at time t).
+
+    The box and grid come as scalars (the caller keeps them in registers: loads from the
+    box/grid arrays could not be hoisted past the stores into the state arrays)."""
     x = pos[i, 0]
     y = pos[i, 1]
     vx = vel[i, 0]
@@ -250,6 +252,54 @@ def tree_update(q, leaf_base, i, t):
     sibling row (next to the path, no indirection) and compiles to branch-free selects."""
     node = leaf_base + i
     w = float(i)
+    q[node, 0] = t
+    q[node, 1] = w
+    while node > 1:
+        st = q[node ^ 1, 0]
+        sw = q[node ^ 1, 1]
+        sibling_wins = earlier(st, sw, t, w)
+        t = st if sibling_wins else t
+        w = sw if sibling_wins else w
+        node >>= 1
+        q[node, 0] = t
+        q[node, 1] = w
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def tree_update_pair(q, leaf_base, i, ti, j, tj):
+    """Both colliding disks' new events: replay the two paths up to where they meet, then
+    the common path once. Leaves the tree exactly as two tree_update calls would (every
+    node holds the earliest (time, disk) of its subtree), with fewer matches."""
+    a = leaf_base + i
+    b = leaf_base + j
+    wa = float(i)
+    wb = float(j)
+    q[a, 0] = ti
+    q[a, 1] = wa
+    q[b, 0] = tj
+    q[b, 1] = wb
+    while (a >> 1) != (b >> 1):  # both leaves are at the same depth
+        st = q[a ^ 1, 0]
+        sw = q[a ^ 1, 1]
+        sibling_wins = earlier(st, sw, ti, wa)
+        ti = st if sibling_wins else ti
+        wa = sw if sibling_wins else wa
+        a >>= 1
+        q[a, 0] = ti
+        q[a, 1] = wa
+        st = q[b ^ 1, 0]
+        sw = q[b ^ 1, 1]
+        sibling_wins = earlier(st, sw, tj, wb)
+        tj = st if sibling_wins else tj
+        wb = sw if sibling_wins else wb
+        b >>= 1
+        q[b, 0] = tj
+        q[b, 1] = wb
+    # a and b are now siblings: their match, then the common path to the root.
+    b_wins = earlier(tj, wb, ti, wa)
+    t = tj if b_wins else ti
+    w = wb if b_wins else wa
+    node = a >> 1
     q[node, 0] = t
     q[node, 1] = w
     while node > 1:
@@ -396,7 +446,8 @@ def predict_all(pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
                 ev_time, ev_kind, ev_partner, ev_pcount, q, qslot, leaf_base, t):
     n = pos.shape[0]
     for i in range(n):
-        predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
+        predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt,
+                box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2],
                 ev_time, ev_kind, ev_partner, ev_pcount)
     queue_build(q, qslot, leaf_base, grid[4], ev_time, n)
 
@@ -455,7 +506,7 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
     Pop the earliest event, bring the disks involved to now, apply the rule, predict
     their next events, update the queue. Nothing else happens per event.
     """
-    width, height = box[0], box[1]
+    width, height, cw, ch = box[0], box[1], box[2], box[3]
     e, r, tc = box[4], box[5], box[6]
     ncx, ncy, periodic, count_walls, queue = grid[0], grid[1], grid[2], grid[3], grid[4]
     n = pos.shape[0]
@@ -487,8 +538,8 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
                 pos[i, 0] += vel[i, 0] * lag
                 pos[i, 1] += vel[i, 1] * lag
                 tloc[i] = t_event
-                predict(i, t_event, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                        ev_time, ev_kind, ev_partner, ev_pcount)
+                predict(i, t_event, pos, vel, tloc, counts, cell_of, head, nxt, width, height,
+                        cw, ch, ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
                 queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
                 continue
         if t_event - stall_from <= stall_span:
@@ -553,12 +604,15 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
             tally[T_DISK] += 1
             tally[T_STEP] += 1
             stepped = True
-            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                    ev_time, ev_kind, ev_partner, ev_pcount)
-            predict(j, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                    ev_time, ev_kind, ev_partner, ev_pcount)
-            queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
-            queue_update(q, qslot, leaf_base, queue, j, ev_time[j])
+            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
+                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
+            predict(j, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
+                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
+            if queue == TREE:
+                tree_update_pair(q, leaf_base, i, ev_time[i], j, ev_time[j])
+            else:
+                heap_update(q, qslot, i, ev_time[i])
+                heap_update(q, qslot, j, ev_time[j])
         elif kind == WALL:
             side = ev_partner[i]
             axis = 0 if side <= RIGHT else 1
@@ -570,8 +624,8 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
             if count_walls == 1:
                 tally[T_STEP] += 1
                 stepped = True
-            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                    ev_time, ev_kind, ev_partner, ev_pcount)
+            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
+                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
             queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
         else:
             side = ev_partner[i]
@@ -605,8 +659,8 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
             cell_remove(i, cell_of, head, nxt, prv)
             cell_insert(i, cy * ncx + cx, cell_of, head, nxt, prv)
             tally[T_CELL] += 1
-            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                    ev_time, ev_kind, ev_partner, ev_pcount)
+            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
+                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
             queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
 
         if stepped:
