@@ -63,6 +63,14 @@ def test_dissipation_rate_telescopes_the_papers_sum():
     assert close(from_strided, -(log_E[5000] - log_E[0]) / 5000)
 
 
+def test_dissipation_rate_of_an_exact_exponential_decay():
+    """E(n) = E0 exp(-eps n): the estimator returns eps to 1e-12."""
+    eps, n = 1.4648e-3, np.arange(10241)
+    log_E = np.log(37.5) - eps * n
+    assert abs(dissipation.dissipation_rate(log_E) / eps - 1) < 1e-12
+    assert abs(dissipation.dissipation_rate(log_E, 5120, 10240) / eps - 1) < 1e-12
+
+
 def test_windowed_rates_follow_a_change_of_eps():
     n = np.arange(2001)
     log_E = np.where(n <= 1000, -0.002 * n, -2.0 - 0.001 * (n - 1000))

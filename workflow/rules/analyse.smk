@@ -13,6 +13,8 @@ rule dissipation:
         table=f"{TABLES}/dissipation.csv",
     log:
         f"{LOGS}/analyse/dissipation.log",
+    benchmark:
+        "results/benchmarks/dissipation/all.tsv"
     conda:
         "../envs/edmd.yaml"
     resources:
@@ -34,6 +36,8 @@ rule energy_spectrum:
         table=f"{TABLES}/spectra.csv",
     log:
         f"{LOGS}/analyse/energy_spectrum.log",
+    benchmark:
+        "results/benchmarks/energy_spectrum/all.tsv"
     conda:
         "../envs/edmd.yaml"
     resources:
@@ -60,6 +64,8 @@ rule velocity_pdf:
         table=f"{TABLES}/pdf.csv",
     log:
         f"{LOGS}/analyse/velocity_pdf.log",
+    benchmark:
+        "results/benchmarks/velocity_pdf/all.tsv"
     conda:
         "../envs/edmd.yaml"
     resources:
@@ -84,6 +90,8 @@ rule displacement_field:
         table=f"{TABLES}/displacement.csv",
     log:
         f"{LOGS}/analyse/displacement_field.log",
+    benchmark:
+        "results/benchmarks/displacement_field/all.tsv"
     conda:
         "../envs/edmd.yaml"
     resources:
@@ -109,6 +117,8 @@ rule single_disk_spectrum:
         table=f"{TABLES}/lorentzian.csv",
     log:
         f"{LOGS}/analyse/single_disk_spectrum.log",
+    benchmark:
+        "results/benchmarks/single_disk_spectrum/all.tsv"
     conda:
         "../envs/edmd.yaml"
     resources:

@@ -192,6 +192,8 @@ rule bench_rule_times:
             for scene in SCENES
             for b in seed_batches(scene)
         ],
+        # The whole default target: its rules leave their TSVs under results/benchmarks/.
+        pipeline=[*all_figures(), f"{TABLES}/claims.csv"],
         code=PLOTS_SRC + package_files("plots/benchmarks.py"),
     output:
         table=f"{BENCH}/rule_times.csv",

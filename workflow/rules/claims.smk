@@ -18,6 +18,8 @@ rule claims:
         md=f"{TABLES}/claims.md",
     log:
         f"{LOGS}/claims.log",
+    benchmark:
+        "results/benchmarks/claims/all.tsv"
     conda:
         "../envs/edmd.yaml"
     resources:

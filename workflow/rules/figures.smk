@@ -57,6 +57,8 @@ for job, names in figure_jobs().items():
             [report_figure(name, name.split("_")[0]) for name in names],
         log:
             f"{LOGS}/figures/{job}.log",
+        benchmark:
+            f"results/benchmarks/{job}/all.tsv"
         conda:
             "../envs/edmd.yaml"
         resources:

@@ -99,9 +99,10 @@ def accuracy_figure(summary, runs, records):
         for s in summary)
     ax.text(0.98, 0.03, text, transform=ax.transAxes, ha="right", va="bottom", fontsize=5.5)
     ax.legend(fontsize=5, loc="upper left")
-    ax.set_title(f"N = {int(summary[0]['n_disks'])}, $\\phi$ = {summary[0]['phi']:g}, "
-                 f"e = {summary[0]['e']:g}, {int(summary[0]['seeds'])} seeds per reading",
-                 loc="right")
+    fig.suptitle(f"Engine against a long-double re-run: N = {int(summary[0]['n_disks'])}, "
+                 f"$\\phi$ = {summary[0]['phi']:g}, e = {summary[0]['e']:g}, "
+                 f"{int(summary[0]['seeds'])} seeds per reading", fontsize=9)
+    ax.set_title("trajectory deviation", fontsize=8)
     panel_label(ax, "a")
     for ax, key, label, letter in ((axes[1], "eps_second_half", r"$\varepsilon$", "b"),
                                    (axes[2], "rate_second_half",
@@ -124,8 +125,12 @@ def stress_figure(rows, summary):
     """A stress run at its stops: log E and eps; the overlap and energy-bookkeeping checks;
     throughput and peak memory."""
     plt = use_style()
-    fig, axes = plt.subplots(1, 3, figsize=(7.4, 2.6))
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.2))
     n = _col(rows, "n_col")
+    fig.suptitle(f"Stress run: N = {summary['n_disks']}, {summary['collisions']:.3g} "
+                 f"collisions, {summary['renormalisations']} renormalisations, "
+                 f"{summary['collisions_per_cpu_s'] / 1e6:.2f} M collisions / CPU s, "
+                 f"peak {summary['peak_rss_mb']:.0f} MB", fontsize=9)
     ax = axes[0]
     ax.plot(n, _col(rows, "log_E"), color="C0")
     ax.set_xlabel("$n_{col}$")
@@ -133,8 +138,7 @@ def stress_figure(rows, summary):
     tw = ax.twinx()
     tw.plot(n, _col(rows, "eps_so_far"), color="C1", lw=0.8)
     tw.set_ylabel(r"$\varepsilon$ from the start", color="C1")
-    ax.set_title(f"N = {summary['n_disks']}, {summary['collisions']:.3g} coll., "
-                 f"{summary['renormalisations']} renormalisations", fontsize=7.5, loc="right")
+    ax.set_title("energy and dissipation rate", fontsize=8)
     panel_label(ax, "a")
     ax = axes[1]
     tol = 1e-9  # the overlap tolerance of the checks: contact 2 (1 - tol), wall 1 - tol
@@ -148,7 +152,7 @@ def stress_figure(rows, summary):
             label="|log E$_{running}$ - log E$_{re-summed}$| (floor 1e-18)")
     ax.set_yscale("log")
     ax.set_xlabel("$n_{col}$")
-    ax.set_title("checks at every stop (> 0: no overlap)", fontsize=7.5)
+    ax.set_title("checks at every stop (> 0: no overlap)", fontsize=8)
     ax.legend(fontsize=5.5)
     panel_label(ax, "b")
     ax = axes[2]
@@ -161,8 +165,7 @@ def stress_figure(rows, summary):
     tw.axhline(summary["budget_mb"], color="C2", ls="--", lw=0.7)
     tw.set_ylim(0, 1.1 * max(summary["budget_mb"], summary["peak_rss_mb"]))
     tw.set_ylabel("peak RSS (MB); dashed: budget", color="C2")
-    ax.set_title(f"{summary['collisions_per_cpu_s'] / 1e6:.2f} M coll./CPU s, "
-                 f"peak {summary['peak_rss_mb']:.0f} MB", fontsize=7.5, loc="right")
+    ax.set_title("throughput and memory", fontsize=8)
     panel_label(ax, "c")
     return fig
 
