@@ -183,14 +183,18 @@ rule bench_stress:
         "../scripts/bench_stress.py"
 
 
-# Every simulate job writes a benchmark TSV (rule simulate); rules that gain a `benchmark:`
-# directive under results/benchmarks/<rule>/ are picked up too.
+# Every job of the default target writes a benchmark TSV under results/benchmarks/<rule>/;
+# this rule collects exactly those of the current DAG.
 rule bench_rule_times:
     input:
         tsv=lambda wildcards: [
             f"{BENCH}/simulate/{scene}/{batch_name(b)}.tsv"
             for scene in SCENES
             for b in seed_batches(scene)
+        ]
+        + [
+            f"{BENCH}/{rule}/all.tsv"
+            for rule in [*ANALYSIS_RULES, *figure_jobs(), "claims"]
         ],
         # The whole default target: its rules leave their TSVs under results/benchmarks/.
         pipeline=[*all_figures(), f"{TABLES}/claims.csv"],

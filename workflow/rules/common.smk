@@ -34,12 +34,23 @@ LOGS = "results/logs"
 # In the order figure jobs take them (figure_jobs): first the figures that need no analysis
 # or only the energy series (dissipation), then those of the later stages; so with two jobs
 # the first draws while the second core still runs the other analysis stages.
+# The analysis stages (workflow/rules/analyse.smk), each one job with a benchmark TSV.
+ANALYSIS_RULES = [
+    "dissipation",
+    "energy_spectrum",
+    "velocity_pdf",
+    "displacement_field",
+    "single_disk_spectrum",
+]
+
+# Ordered so that two figure jobs carry equal drawing time (measured: fig4 is the most
+# expensive) and the first needs only the energy stages, so it can start early.
 FIGURE_NAMES = [
     "fig1_box",
     "fig7_billiard",
     "fig2_energy",
-    "fig3_scaled_energy",
     "fig4_spectrum",
+    "fig3_scaled_energy",
     "fig5_pdf",
     "fig6_displacement",
     "figS1_lorentzian",

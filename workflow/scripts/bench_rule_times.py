@@ -1,8 +1,7 @@
 """Benchmark 4: wall time of the pipeline split by rule, from whatever Snakemake
-`benchmark:` TSV files exist under results/ (s, max_rss, cpu_time per job)."""
+`benchmark:` TSV files of the default target's jobs (s, max_rss, cpu_time per job)."""
 
 import csv
-import glob
 import os
 
 from edmd.plots import save
@@ -11,8 +10,8 @@ from script_common import redirect_output, write_csv
 
 redirect_output(snakemake)
 rows = []
-files = sorted(set(snakemake.input.tsv) | set(glob.glob("results/**/benchmarks/**/*.tsv",
-                                                         recursive=True)))
+# Only the jobs of the current DAG: stale TSVs of other configs or batch layouts would mislead.
+files = sorted(set(snakemake.input.tsv))
 for path in files:
     parts = os.path.normpath(path).split(os.sep)
     # results/benchmarks/<rule>/<wildcards...>/<job>.tsv
