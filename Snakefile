@@ -12,6 +12,11 @@ min_version("9.0")
 configfile: "config/config.yaml"
 
 
+# Jobs find this venv's tools through PATH (set in workflow/rules/common.smk).
+envvars:
+    "PATH",
+
+
 include: "workflow/rules/common.smk"
 include: "workflow/rules/simulate.smk"
 include: "workflow/rules/analyse.smk"

@@ -9,6 +9,12 @@ import sys
 
 from snakemake.utils import validate
 
+# Jobs run tools of this venv (jupyter-nbconvert for the notebook rule) even when the venv
+# is not activated, e.g. `.venv/bin/snakemake` as in the README.
+os.environ["PATH"] = os.pathsep.join(
+    [os.path.dirname(sys.executable), os.environ.get("PATH", "")]
+)
+
 from edmd.config_check import ConfigError, check_config
 
 # Every key and value is checked before anything runs (src/edmd/config_check.py): one line
