@@ -5,6 +5,7 @@ from __future__ import annotations
 import json
 import os
 import subprocess
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -122,8 +123,10 @@ def write_run(path, run: Run) -> None:
     os.replace(tmp, path)
 
 
-def read_run(path) -> Run:
-    """Read a run file; a missing, truncated or incomplete file raises RunFileError."""
+@contextmanager
+def open_run_file(path):
+    """Open a finished run file for reading. A missing, truncated, unfinished or damaged
+    file raises RunFileError naming it, also for errors while reading inside the block."""
     import h5py
 
     path = Path(path)
@@ -134,37 +137,55 @@ def read_run(path) -> Run:
     except OSError as err:
         raise RunFileError(f"{path}: not a readable HDF5 file (truncated or corrupt?): {err}")
     with f:
+        if not f.attrs.get("complete", False):
+            raise RunFileError(f"{path}: the run did not finish (attribute 'complete' missing)")
         try:
-            a = dict(f.attrs)
-            if not a.get("complete", False):
-                raise RunFileError(f"{path}: the run did not finish (attribute 'complete' missing)")
-            spec = RunSpec.from_dict(json.loads(a["spec"]))
-            run = Run(spec=spec, attrs=a, box_width=float(a["box_width"]),
-                      box_height=float(a["box_height"]),
-                      initial_positions=f["initial/positions"][()],
-                      initial_velocities=f["initial/velocities"][()])
-            if "final" in f:
-                run.final_positions = f["final/positions"][()]
-                run.final_velocities = f["final/velocities"][()]
-            if "energy" in f:
-                run.log_E = f["energy/log_E"][()]
-                run.energy_stride = int(f["energy"].attrs["stride"])
-            if "snapshots" in f:
-                g = f["snapshots"]
-                run.snapshots = Snapshots(*(g[k][()] for k in (
-                    "n_col", "positions", "velocities", "log_velocity_unit", "log_E")))
-            if "traces" in f:
-                g = f["traces"]
-                run.traces = Traces(*(g[k][()] for k in (
-                    "n_col", "disks", "velocities", "log_velocity_unit")))
-            if "collisions" in f:
-                run.pairs = f["collisions/pairs"][()]
-            run.counters = {k: int(v) for k, v in f["counters"].attrs.items()}
-            if "pressure" in f:
-                run.pressure = {k: (v if np.ndim(v) else float(v))
-                                for k, v in f["pressure"].attrs.items()}
+            yield f
         except (KeyError, OSError, ValueError) as err:
             if isinstance(err, RunFileError):
                 raise
             raise RunFileError(f"{path}: damaged or not an edmd run file: {err}") from None
+
+
+def read_datasets(path, datasets, attrs=()) -> dict:
+    """Only the named datasets and attributes ("group/key" or "key") of one run file: a
+    light read for analyses that need a few arrays of many files."""
+    with open_run_file(path) as f:
+        out = {name: f[name][()] for name in datasets}
+        for name in attrs:
+            group, _, key = name.rpartition("/")
+            value = (f[group] if group else f).attrs[key]
+            out[name] = value.item() if hasattr(value, "item") else value
+    return out
+
+
+def read_run(path) -> Run:
+    """Read a whole run file; a missing, truncated or incomplete file raises RunFileError."""
+    with open_run_file(path) as f:
+        a = dict(f.attrs)
+        spec = RunSpec.from_dict(json.loads(a["spec"]))
+        run = Run(spec=spec, attrs=a, box_width=float(a["box_width"]),
+                  box_height=float(a["box_height"]),
+                  initial_positions=f["initial/positions"][()],
+                  initial_velocities=f["initial/velocities"][()])
+        if "final" in f:
+            run.final_positions = f["final/positions"][()]
+            run.final_velocities = f["final/velocities"][()]
+        if "energy" in f:
+            run.log_E = f["energy/log_E"][()]
+            run.energy_stride = int(f["energy"].attrs["stride"])
+        if "snapshots" in f:
+            g = f["snapshots"]
+            run.snapshots = Snapshots(*(g[k][()] for k in (
+                "n_col", "positions", "velocities", "log_velocity_unit", "log_E")))
+        if "traces" in f:
+            g = f["traces"]
+            run.traces = Traces(*(g[k][()] for k in (
+                "n_col", "disks", "velocities", "log_velocity_unit")))
+        if "collisions" in f:
+            run.pairs = f["collisions/pairs"][()]
+        run.counters = {k: int(v) for k, v in f["counters"].attrs.items()}
+        if "pressure" in f:
+            run.pressure = {k: (v if np.ndim(v) else float(v))
+                            for k, v in f["pressure"].attrs.items()}
     return run

@@ -246,23 +246,30 @@ def earlier(ta, ia, tb, ib):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def tree_match(q, node, t, w):
+    """Play the match of `node` (holding (t, w)) against its sibling and store the winner in
+    the parent: reads only the sibling row (no indirection) and compiles to selects."""
+    st = q[node ^ 1, 0]
+    sw = q[node ^ 1, 1]
+    sibling_wins = earlier(st, sw, t, w)
+    t = st if sibling_wins else t
+    w = sw if sibling_wins else w
+    node >>= 1
+    q[node, 0] = t
+    q[node, 1] = w
+    return node, t, w
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def tree_update(q, leaf_base, i, t):
     """Tournament tree: disk i's leaf is row leaf_base + i, each node holds the winner of
-    its two children. Replay the matches from i's leaf to the root: each reads only the
-    sibling row (next to the path, no indirection) and compiles to branch-free selects."""
+    its two children. Replay the matches from i's leaf to the root."""
     node = leaf_base + i
     w = float(i)
     q[node, 0] = t
     q[node, 1] = w
     while node > 1:
-        st = q[node ^ 1, 0]
-        sw = q[node ^ 1, 1]
-        sibling_wins = earlier(st, sw, t, w)
-        t = st if sibling_wins else t
-        w = sw if sibling_wins else w
-        node >>= 1
-        q[node, 0] = t
-        q[node, 1] = w
+        node, t, w = tree_match(q, node, t, w)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -279,38 +286,12 @@ def tree_update_pair(q, leaf_base, i, ti, j, tj):
     q[b, 0] = tj
     q[b, 1] = wb
     while (a >> 1) != (b >> 1):  # both leaves are at the same depth
-        st = q[a ^ 1, 0]
-        sw = q[a ^ 1, 1]
-        sibling_wins = earlier(st, sw, ti, wa)
-        ti = st if sibling_wins else ti
-        wa = sw if sibling_wins else wa
-        a >>= 1
-        q[a, 0] = ti
-        q[a, 1] = wa
-        st = q[b ^ 1, 0]
-        sw = q[b ^ 1, 1]
-        sibling_wins = earlier(st, sw, tj, wb)
-        tj = st if sibling_wins else tj
-        wb = sw if sibling_wins else wb
-        b >>= 1
-        q[b, 0] = tj
-        q[b, 1] = wb
+        a, ti, wa = tree_match(q, a, ti, wa)
+        b, tj, wb = tree_match(q, b, tj, wb)
     # a and b are now siblings: their match, then the common path to the root.
-    b_wins = earlier(tj, wb, ti, wa)
-    t = tj if b_wins else ti
-    w = wb if b_wins else wa
-    node = a >> 1
-    q[node, 0] = t
-    q[node, 1] = w
+    node, t, w = tree_match(q, a, ti, wa)
     while node > 1:
-        st = q[node ^ 1, 0]
-        sw = q[node ^ 1, 1]
-        sibling_wins = earlier(st, sw, t, w)
-        t = st if sibling_wins else t
-        w = sw if sibling_wins else w
-        node >>= 1
-        q[node, 0] = t
-        q[node, 1] = w
+        node, t, w = tree_match(q, node, t, w)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")

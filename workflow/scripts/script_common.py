@@ -42,30 +42,9 @@ def load_runs(snakemake, scene, datasets, attrs=()):
 
 def read_datasets(path, datasets, attrs=()):
     """The named datasets and attributes of one run file (see load_runs)."""
-    import h5py
+    from edmd.io import read_datasets as read
 
-    from edmd.io import RunFileError
-
-    if not os.path.exists(path):
-        raise RunFileError(f"{path}: no such run file")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as err:
-        raise RunFileError(f"{path}: not a readable HDF5 file (truncated or corrupt?): {err}")
-    with f:
-        try:
-            if not f.attrs.get("complete", False):
-                raise RunFileError(f"{path}: the run did not finish (attribute 'complete' missing)")
-            out = {name: f[name][()] for name in datasets}
-            for name in attrs:
-                group, _, key = name.rpartition("/")
-                value = (f[group] if group else f).attrs[key]
-                out[name] = value.item() if hasattr(value, "item") else value
-        except (KeyError, OSError, ValueError) as err:
-            if isinstance(err, RunFileError):
-                raise
-            raise RunFileError(f"{path}: damaged or not an edmd run file: {err}") from None
-    return out
+    return read(path, datasets, attrs)
 
 
 def load_npz(path, keys=None):
