@@ -11,14 +11,14 @@ from edmd.analysis.spectra import (
     shuffled_increment_null,
     windowed_shuffled_increment_null,
 )
-from script_common import as_list, load_npz, output_for, redirect_output, write_csv
+from script_common import load_npz, output_for, redirect_output, write_csv
 
 redirect_output(snakemake)
 p = snakemake.params
 rng = np.random.default_rng(19950101)
 summary = []
 for scene, info in p.scenes.items():
-    path = [f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0]
+    path = output_for(snakemake.input.series, scene, "energy.npz")
     data = load_npz(path, ["stride", "transient", "eps", "log_E"])
     stride = int(data["stride"])
     if p.sample_every % stride:

@@ -25,7 +25,6 @@ from edmd.analysis.lorentzian import (
 )
 from edmd.analysis.scaled import energy_normalised_velocities, scaled_velocities
 from script_common import (
-    as_list,
     load_npz,
     load_runs,
     mean_and_error,
@@ -38,7 +37,7 @@ redirect_output(snakemake)
 p = snakemake.params
 summary = []
 for scene, info in p.scenes.items():
-    series = load_npz([f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0],
+    series = load_npz(output_for(snakemake.input.series, scene, "energy.npz"),
                       ["seeds", "eps", "n_col", "log_E"])
     raw, normalised, two_per_run = [], [], []
     runs = load_runs(snakemake, scene, ["traces/n_col", "traces/velocities",

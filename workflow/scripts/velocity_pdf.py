@@ -10,7 +10,6 @@ from edmd.analysis.pdf import (
 )
 from edmd.analysis.scaled import scaled_velocities
 from script_common import (
-    as_list,
     load_npz,
     load_runs,
     mean_and_error,
@@ -23,7 +22,7 @@ redirect_output(snakemake)
 p = snakemake.params
 summary = []
 for scene, info in p.scenes.items():
-    series = load_npz([f for f in as_list(snakemake.input.series) if f"/{scene}/" in f][0],
+    series = load_npz(output_for(snakemake.input.series, scene, "energy.npz"),
                       ["eps"])
     pooled, normalised, anisotropy = [], [], []
     snaps = load_runs(snakemake, scene, ["snapshots/n_col", "snapshots/velocities",

@@ -266,7 +266,12 @@ def coherence_null(positions, displacements, box_width, box_height, n_cells, rng
         uy = _cell_sums(flat, shuffled[..., 1], nx * ny).reshape(-1, ny, nx) / counts
     null = np.array([np.nansum(counts * (a**2 + b**2)) / np.sum(s**2)
                      for a, b, s in zip(ux, uy, shuffled)])
-    mean, std = float(null.mean()), float(null.std(ddof=1))
+    return _null_summary(value, null)
+
+
+def _null_summary(value, null):
+    """A statistic against its shuffled null: value, null_mean, null_std, ratio, z_score."""
+    mean, std = float(np.mean(null)), float(np.std(null, ddof=1))
     return {
         "value": float(value),
         "null_mean": mean,
@@ -369,11 +374,4 @@ def shuffled_null(statistic, positions, displacements, rng, n_shuffles=100) -> d
     u = np.asarray(displacements, dtype=float)
     value = statistic(p, u)
     null = np.array([statistic(p, u[rng.permutation(len(u))]) for _ in range(n_shuffles)])
-    mean, std = float(null.mean()), float(null.std(ddof=1))
-    return {
-        "value": float(value),
-        "null_mean": mean,
-        "null_std": std,
-        "ratio": float(value / mean),
-        "z_score": float((value - mean) / std),
-    }
+    return _null_summary(value, null)
