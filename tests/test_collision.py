@@ -17,10 +17,12 @@ angle = st.floats(0, 2 * math.pi)
 @given(speed, speed, speed, speed, angle, restitution, st.floats(0.01, 1))
 def test_rule_conserves_momentum_and_loses_the_stated_energy(ax, ay, bx, by, theta, e, r):
     """Momentum is conserved; energy lost = (1-r^2)/4 g_n^2 + (1-e^2)/4 g_t^2."""
-    vel = np.array([[ax, ay], [bx, by]])
-    before = vel.copy()
+    disks = np.zeros(2, K.DISK)
+    disks["vx"], disks["vy"] = [ax, bx], [ay, by]
+    before = np.array([[ax, ay], [bx, by]])
     nx, ny = math.cos(theta), math.sin(theta)
-    loss, gn = K.collide(vel, 0, 1, nx, ny, e, r)
+    loss, gn = K.collide(disks, 0, 1, nx, ny, e, r)
+    vel = np.stack([disks["vx"], disks["vy"]], axis=1)
     np.testing.assert_allclose(vel.sum(axis=0), before.sum(axis=0), atol=1e-12)
     g = before[0] - before[1]
     g_n = (g @ [nx, ny]) * np.array([nx, ny])

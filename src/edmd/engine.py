@@ -43,22 +43,17 @@ class Simulation:
         self.queue = queue  # event-queue design (kernels.py); both give identical runs
         self.grid = np.array([ncx, ncy, int(periodic), int(spec.count_walls),
                               K.QUEUES[queue]], np.int64)
-        self.pos = np.array(positions, np.float64, copy=True)
-        self.vel = np.array(velocities, np.float64, copy=True)
-        self.tloc = np.zeros(n)
+        self.disks = np.zeros(n, K.DISK)  # one record (cache line) per disk
+        self.disks["x"], self.disks["y"] = np.asarray(positions, np.float64).T
+        self.disks["vx"], self.disks["vy"] = np.asarray(velocities, np.float64).T
+        self.disks["nxt"] = -1
         self.tlast = np.full(n, -np.inf)  # time of each disk's last disk-disk collision
-        self.counts = np.zeros(n, np.int64)
         self.image = np.zeros((n, 2), np.int64)
-        self.cell_of = np.zeros(n, np.int64)
         self.head = np.full(ncx * ncy, -1, np.int64)
-        self.nxt = np.full(n, -1, np.int64)
         self.prv = np.full(n, -1, np.int64)
-        self.ev_time = np.full(n + 1, np.inf)  # slot n: the sentinel for padding leaves
-        self.ev_kind = np.zeros(n, np.int64)
-        self.ev_partner = np.zeros(n, np.int64)
-        self.ev_pcount = np.zeros(n, np.int64)
+        self.events = np.zeros(n, K.EVENT)
         self.leaf_base = K.leaf_base_for(n)
-        self.tree = np.zeros((K.queue_rows(n), 2))  # (time, disk) rows of the queue
+        self.tree = np.zeros(K.queue_rows(n), K.NODE)  # (time, disk) rows of the queue
         self.qslot = np.zeros(n, np.int64)  # heap row of each disk (heap queue only)
         self.clock = np.zeros(K.CLOCK_SIZE)
         self.tally = np.zeros(K.TALLY_SIZE, np.int64)
@@ -91,32 +86,28 @@ class Simulation:
                              s.trace_every, s.trace_start], np.int64)
 
     def _observe_now(self):
-        K.observe(self.tally[K.T_STEP], self.clock[K.C_TIME], self.pos, self.vel, self.tloc,
-                  self.image, self.box, self.clock, self.obs, self.log_e, self.snap_pos,
-                  self.snap_vel, self.snap_unit, self.snap_log_e, self.trace_disks,
-                  self.trace_vel, self.trace_unit)
+        K.observe(self.tally[K.T_STEP], self.clock[K.C_TIME], self.disks, self.image,
+                  self.box, self.clock, self.obs, self.log_e, self.snap_pos, self.snap_vel,
+                  self.snap_unit, self.snap_log_e, self.trace_disks, self.trace_vel,
+                  self.trace_unit)
 
     # ----------------------------------------------------------------- driving
     def start(self):
         """Build the cell grid, normalise and record step 0."""
         if not np.any(self.vel):
             raise SimulationError("all velocities are zero: nothing would ever happen")
-        K.grid_build(self.pos, self.box, self.grid, self.cell_of, self.head, self.nxt, self.prv)
-        K.renormalise(self.pos, self.vel, self.tloc, self.tlast, self.clock,
-                      self.target_energy)
+        K.grid_build(self.disks, self.box, self.grid, self.head, self.prv)
+        K.renormalise(self.disks, self.tlast, self.clock, self.target_energy)
         self._observe_now()
 
     def renormalise(self):
-        K.renormalise(self.pos, self.vel, self.tloc, self.tlast, self.clock,
-                      self.target_energy)
+        K.renormalise(self.disks, self.tlast, self.clock, self.target_energy)
         self.tally[K.T_RENORM] += 1
         self.queue_ready = False
 
     def _rebuild_queue(self):
-        K.predict_all(self.pos, self.vel, self.tloc, self.counts, self.cell_of, self.head,
-                      self.nxt, self.box, self.grid, self.ev_time, self.ev_kind,
-                      self.ev_partner, self.ev_pcount, self.tree, self.qslot,
-                      self.leaf_base, 0.0)
+        K.predict_all(self.disks, self.events, self.head, self.box, self.grid, self.tree,
+                      self.qslot, self.leaf_base, 0.0)
 
     @property
     def step(self) -> int:
@@ -137,11 +128,8 @@ class Simulation:
                 self.queue_ready = True
             t0 = time.perf_counter()
             status = K.run_segment(
-                min(n_stop, self.segment_end), self.pos, self.vel, self.tloc, self.tlast,
-                self.counts,
-                self.image, self.cell_of, self.head, self.nxt, self.prv, self.ev_time,
-                self.ev_kind, self.ev_partner, self.ev_pcount, self.tree, self.qslot,
-                self.leaf_base,
+                min(n_stop, self.segment_end), self.disks, self.events, self.tlast,
+                self.image, self.head, self.prv, self.tree, self.qslot, self.leaf_base,
                 self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
                 self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,
                 self.trace_disks, self.trace_vel, self.trace_unit, self.pairs)
@@ -222,8 +210,18 @@ class Simulation:
 
     def positions_now(self) -> np.ndarray:
         """Unwrapped positions at the current time (state unchanged)."""
-        lag = (self.clock[K.C_TIME] - self.tloc)[:, None]
+        lag = (self.clock[K.C_TIME] - self.disks["t"])[:, None]
         return self.pos + self.vel * lag + self.image * np.array([self.width, self.height])
+
+    @property
+    def pos(self) -> np.ndarray:
+        """Positions at each disk's local time, (N, 2) (a copy; the state is in `disks`)."""
+        return np.stack([self.disks["x"], self.disks["y"]], axis=1)
+
+    @property
+    def vel(self) -> np.ndarray:
+        """Velocities in the current unit, (N, 2) (a copy)."""
+        return np.stack([self.disks["vx"], self.disks["vy"]], axis=1)
 
     def physical_velocities(self) -> np.ndarray:
         return self.vel * math.exp(self.clock[K.C_LOG_UNIT])

@@ -6,14 +6,14 @@ file would silently run the stale machine code.
 
 The algorithm (one predicted event per disk, as in Rapaport's and Smallenburg's codes):
 - each disk i holds its earliest predicted event (collision with j, wall hit, or crossing
-  into a neighbouring cell) in ev_time/ev_kind/ev_partner;
+  into a neighbouring cell) in its row of the EVENT array;
 - the event queue gives the earliest event in O(1) and is updated in O(log N) when a
   disk's event changes: a tournament tree (default) or a binary heap, both ordered by
   (time, disk index), so both pop exactly the same sequence of events;
 - a collision prediction stores the partner's collision counter; if the partner collided
   since, the event is stale and the disk re-predicts at that moment (any earlier event of
   it with a changed partner was found by that partner itself);
-- disks are moved lazily: pos[i] is the position at the disk's local time tloc[i].
+- disks are moved lazily: (x, y) of a DISK row is the position at the row's local time t.
 
 Notation (MODEL.md): g = v_i - v_j, n the unit vector from i to j, r the normal and e the
 tangential restitution. Radius a = 1, so contact distance sigma = 2.
@@ -26,6 +26,7 @@ from numba import njit
 
 RADIUS = 1.0
 SIGMA2 = 4.0  # squared contact distance (2a)^2
+TINY = 1e-300  # floor of the contact-time denominator (only a miss can reach it)
 
 # Event kinds.
 COLLISION = 0
@@ -41,6 +42,24 @@ LOG_DROP = 1  # energy fell enough that velocities should be renormalised
 STALLED = 2  # too many consecutive events without time advancing (jammed or collapsing)
 NO_EVENTS = 3  # no disk will ever move into anything (e.g. all velocities zero)
 NO_PROGRESS = 4  # many events but no step (e.g. a single disk with count_walls off)
+
+# Memory layout: array-of-structs records, one cache line per disk. Predicting a disk reads
+# every neighbour's position, velocity, local time and cell-list link: with one array per
+# quantity that was four cache lines per neighbour (the cost at large N), here it is one.
+# Numba compiles record fields to constant offsets, so indexing needs no stride arithmetic.
+DISK = np.dtype([
+    ("x", np.float64), ("y", np.float64),  # position at the disk's local time t
+    ("vx", np.float64), ("vy", np.float64),
+    ("t", np.float64),  # local time (disks are moved lazily)
+    ("nxt", np.int64),  # next disk in the same cell (-1: last)
+    ("count", np.int64),  # number of velocity changes: invalidates partners' predictions
+    ("cell", np.int64),
+])
+# Each disk's one predicted event: what the popped disk reads first.
+EVENT = np.dtype([("time", np.float64), ("kind", np.int64), ("partner", np.int64),
+                  ("pcount", np.int64)])  # the partner's count when predicted
+# A row of the event queue: (time, disk), ordered by time with ties to the lower disk.
+NODE = np.dtype([("time", np.float64), ("disk", np.int64)])
 
 # Event-queue designs (slot 4 of the grid array). Measured in bench.queue_comparison: the
 # tree is faster (its replay is branch-free; a heap's sift is not), so it is the default.
@@ -85,14 +104,15 @@ TALLY_SIZE = 9
 
 # --------------------------------------------------------------------- collision rule
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def collide(vel, i, j, nx, ny, e, r):
-    """Apply the collision rule to disks i, j with unit normal n (from i to j).
+def collide(d, i, j, nx, ny, e, r):
+    """Apply the collision rule to disks i, j (rows of the DISK array d) with unit normal n
+    (from i to j).
 
     v_i' = v_i - (1+r)/2 g_n - (1-e)/2 g_t,  v_j' = v_j + (same): momentum is conserved
     exactly. Returns (energy lost, normal approach speed g.n).
     """
-    gx = vel[i, 0] - vel[j, 0]
-    gy = vel[i, 1] - vel[j, 1]
+    gx = d[i].vx - d[j].vx
+    gy = d[i].vy - d[j].vy
     gn = gx * nx + gy * ny
     gnx = gn * nx
     gny = gn * ny
@@ -102,10 +122,10 @@ def collide(vel, i, j, nx, ny, e, r):
     ct = 0.5 * (1.0 - e)
     dvx = cn * gnx + ct * gtx
     dvy = cn * gny + ct * gty
-    vel[i, 0] -= dvx
-    vel[i, 1] -= dvy
-    vel[j, 0] += dvx
-    vel[j, 1] += dvy
+    d[i].vx -= dvx
+    d[i].vy -= dvy
+    d[j].vx += dvx
+    d[j].vy += dvy
     loss = 0.25 * (1.0 - r * r) * gn * gn + 0.25 * (1.0 - e * e) * (gtx * gtx + gty * gty)
     return loss, gn
 
@@ -119,33 +139,33 @@ def pair_time(dx, dy, dvx, dvy):
     avoids cancellation for near-grazing pairs. Round-off policy: an approaching pair that
     already overlaps (c <= 0) collides now (dt = 0); the collision makes it recede, so this
     can neither tunnel nor loop.
+
+    Branch-free: whether a neighbour approaches is a coin flip the branch predictor loses
+    half the time, so the root is computed for every pair (with a denominator that is never
+    0) and a miss adds inf; written as arithmetic so the compiler cannot turn it back into
+    branches. For hits (b < 0, D > 0) this is bit for bit the root above, or 0 if c <= 0.
     """
     b = dx * dvx + dy * dvy
-    if b >= 0.0:
-        return np.inf
     c = dx * dx + dy * dy - SIGMA2
-    if c <= 0.0:
-        return 0.0
     a = dvx * dvx + dvy * dvy
     disc = b * b - a * c
-    if disc <= 0.0:
-        return np.inf
-    return c / (-b + math.sqrt(disc))
+    root = c / max(abs(b) + math.sqrt(abs(disc)), TINY)
+    miss = 0.0 if (b < 0.0) & (disc > 0.0) else np.inf
+    return max(root, 0.0) + miss
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt,
-            width, height, cw, ch, ncx, ncy, periodic,
-            ev_time, ev_kind, ev_partner, ev_pcount):
+def predict(i, t, d, ev, head,
+            width, height, cw, ch, ncx, ncy, periodic):
     """Find disk i's earliest event after time t (disk i must be at time t).
 
     The box and grid come as scalars (the caller keeps them in registers: loads from the
     box/grid arrays could not be hoisted past the stores into the state arrays)."""
-    x = pos[i, 0]
-    y = pos[i, 1]
-    vx = vel[i, 0]
-    vy = vel[i, 1]
-    c = cell_of[i]
+    x = d[i].x
+    y = d[i].y
+    vx = d[i].vx
+    vy = d[i].vy
+    c = d[i].cell
     cx = c % ncx
     cy = c // ncx
 
@@ -213,24 +233,24 @@ def predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt,
             j = head[ky * ncx + kx]
             while j >= 0:
                 if j != i:
-                    lag = t - tloc[j]
-                    dx = x - (pos[j, 0] + vel[j, 0] * lag + shift_x)
-                    dy = y - (pos[j, 1] + vel[j, 1] * lag + shift_y)
-                    dt = pair_time(dx, dy, vx - vel[j, 0], vy - vel[j, 1])
+                    lag = t - d[j].t
+                    dx = x - (d[j].x + d[j].vx * lag + shift_x)
+                    dy = y - (d[j].y + d[j].vy * lag + shift_y)
+                    dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
                     if dt < best:
                         best, kind, partner = dt, COLLISION, j
-                j = nxt[j]
+                j = d[j].nxt
 
-    ev_time[i] = t + best
-    ev_kind[i] = kind
-    ev_partner[i] = partner
-    ev_pcount[i] = counts[partner] if kind == COLLISION else 0
+    ev[i].time = t + best
+    ev[i].kind = kind
+    ev[i].partner = partner
+    ev[i].pcount = d[partner].count if kind == COLLISION else 0
 
 
 # --------------------------------------------------------------------- event queue
-# Both designs keep (event time, disk index) pairs in the rows of one float64 array `q`
-# (the index is exact as a float), ordered by time with ties to the lower index, so the
-# earliest event is always row 1 and both designs pop the same sequence.
+# Both designs keep (event time, disk) rows in one NODE array `q`, ordered by time with
+# ties to the lower disk, so the earliest event is always row 1 and both designs pop the
+# same sequence.
 def queue_rows(n):
     """Rows of `q`: a tournament tree over leaf_base >= n leaves (a heap uses rows 1..n)."""
     return 2 * leaf_base_for(n)
@@ -249,14 +269,14 @@ def earlier(ta, ia, tb, ib):
 def tree_match(q, node, t, w):
     """Play the match of `node` (holding (t, w)) against its sibling and store the winner in
     the parent: reads only the sibling row (no indirection) and compiles to selects."""
-    st = q[node ^ 1, 0]
-    sw = q[node ^ 1, 1]
+    st = q[node ^ 1].time
+    sw = q[node ^ 1].disk
     sibling_wins = earlier(st, sw, t, w)
     t = st if sibling_wins else t
     w = sw if sibling_wins else w
     node >>= 1
-    q[node, 0] = t
-    q[node, 1] = w
+    q[node].time = t
+    q[node].disk = w
     return node, t, w
 
 
@@ -265,9 +285,9 @@ def tree_update(q, leaf_base, i, t):
     """Tournament tree: disk i's leaf is row leaf_base + i, each node holds the winner of
     its two children. Replay the matches from i's leaf to the root."""
     node = leaf_base + i
-    w = float(i)
-    q[node, 0] = t
-    q[node, 1] = w
+    w = i
+    q[node].time = t
+    q[node].disk = w
     while node > 1:
         node, t, w = tree_match(q, node, t, w)
 
@@ -279,12 +299,12 @@ def tree_update_pair(q, leaf_base, i, ti, j, tj):
     node holds the earliest (time, disk) of its subtree), with fewer matches."""
     a = leaf_base + i
     b = leaf_base + j
-    wa = float(i)
-    wb = float(j)
-    q[a, 0] = ti
-    q[a, 1] = wa
-    q[b, 0] = tj
-    q[b, 1] = wb
+    wa = i
+    wb = j
+    q[a].time = ti
+    q[a].disk = wa
+    q[b].time = tj
+    q[b].disk = wb
     while (a >> 1) != (b >> 1):  # both leaves are at the same depth
         a, ti, wa = tree_match(q, a, ti, wa)
         b, tj, wb = tree_match(q, b, tj, wb)
@@ -296,9 +316,9 @@ def tree_update_pair(q, leaf_base, i, ti, j, tj):
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def heap_place(q, qslot, s, t, w):
-    q[s, 0] = t
-    q[s, 1] = w
-    qslot[int(w)] = s
+    q[s].time = t
+    q[s].disk = w
+    qslot[w] = s
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -307,19 +327,19 @@ def heap_update(q, qslot, i, t):
     qslot[i]. Move its entry up if its time fell, else down."""
     n = qslot.shape[0]
     s = qslot[i]
-    w = float(i)
-    if earlier(t, w, q[s, 0], w):
-        while s > 1 and earlier(t, w, q[s >> 1, 0], q[s >> 1, 1]):
-            heap_place(q, qslot, s, q[s >> 1, 0], q[s >> 1, 1])
+    w = i
+    if earlier(t, w, q[s].time, w):
+        while s > 1 and earlier(t, w, q[s >> 1].time, q[s >> 1].disk):
+            heap_place(q, qslot, s, q[s >> 1].time, q[s >> 1].disk)
             s >>= 1
     else:
         while 2 * s <= n:
             c = 2 * s
-            if c < n and earlier(q[c + 1, 0], q[c + 1, 1], q[c, 0], q[c, 1]):
+            if c < n and earlier(q[c + 1].time, q[c + 1].disk, q[c].time, q[c].disk):
                 c += 1
-            if not earlier(q[c, 0], q[c, 1], t, w):
+            if not earlier(q[c].time, q[c].disk, t, w):
                 break
-            heap_place(q, qslot, s, q[c, 0], q[c, 1])
+            heap_place(q, qslot, s, q[c].time, q[c].disk)
             s = c
     heap_place(q, qslot, s, t, w)
 
@@ -334,58 +354,59 @@ def queue_update(q, qslot, leaf_base, queue, i, t):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def queue_build(q, qslot, leaf_base, queue, ev_time, n):
+def queue_build(q, qslot, leaf_base, queue, ev, n):
     if queue == TREE:
         for k in range(leaf_base):
-            q[leaf_base + k, 0] = ev_time[k] if k < n else np.inf  # padding never wins
-            q[leaf_base + k, 1] = k
+            q[leaf_base + k].time = ev[k].time if k < n else np.inf  # padding never wins
+            q[leaf_base + k].disk = k
         for node in range(leaf_base - 1, 0, -1):
             a = 2 * node
-            c = a + 1 if earlier(q[a + 1, 0], q[a + 1, 1], q[a, 0], q[a, 1]) else a
-            q[node, 0] = q[c, 0]
-            q[node, 1] = q[c, 1]
+            c = a + 1 if earlier(q[a + 1].time, q[a + 1].disk, q[a].time, q[a].disk) else a
+            q[node].time = q[c].time
+            q[node].disk = q[c].disk
     else:
-        q[0, 0] = -np.inf  # unused
+        q[0].time = -np.inf  # unused
         for k in range(n):
-            heap_place(q, qslot, k + 1, ev_time[k], k)
+            heap_place(q, qslot, k + 1, ev[k].time, k)
         for s in range(n // 2, 0, -1):  # Floyd's heapify: sift each parent down
-            heap_update(q, qslot, int(q[s, 1]), q[s, 0])
+            heap_update(q, qslot, q[s].disk, q[s].time)
 
 
 # --------------------------------------------------------------------- cell grid
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def cell_insert(i, c, cell_of, head, nxt, prv):
-    nxt[i] = head[c]
+def cell_insert(i, c, d, head, prv):
+    d[i].nxt = head[c]
     prv[i] = -1
     if head[c] >= 0:
         prv[head[c]] = i
     head[c] = i
-    cell_of[i] = c
+    d[i].cell = c
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def cell_remove(i, cell_of, head, nxt, prv):
+def cell_remove(i, d, head, prv):
+    nxt = d[i].nxt
     if prv[i] >= 0:
-        nxt[prv[i]] = nxt[i]
+        d[prv[i]].nxt = nxt
     else:
-        head[cell_of[i]] = nxt[i]
-    if nxt[i] >= 0:
-        prv[nxt[i]] = prv[i]
+        head[d[i].cell] = nxt
+    if nxt >= 0:
+        prv[nxt] = prv[i]
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def grid_build(pos, box, grid, cell_of, head, nxt, prv):
+def grid_build(d, box, grid, head, prv):
     head[:] = -1
     ncx, ncy = grid[0], grid[1]
-    for i in range(pos.shape[0]):
-        cx = min(max(int(math.floor(pos[i, 0] / box[2])), 0), ncx - 1)
-        cy = min(max(int(math.floor(pos[i, 1] / box[3])), 0), ncy - 1)
-        cell_insert(i, cy * ncx + cx, cell_of, head, nxt, prv)
+    for i in range(d.shape[0]):
+        cx = min(max(int(math.floor(d[i].x / box[2])), 0), ncx - 1)
+        cy = min(max(int(math.floor(d[i].y / box[3])), 0), ncy - 1)
+        cell_insert(i, cy * ncx + cx, d, head, prv)
 
 
 # --------------------------------------------------------------------- renormalisation
 @njit(cache=True, error_model="numpy", _nrt=False)
-def renormalise(pos, vel, tloc, tlast, clock, target_energy):
+def renormalise(d, tlast, clock, target_energy):
     """Bring every disk to now, restart the clock at 0 and rescale velocities.
 
     The scale factor is a power of two, so rescaling is exact and the event sequence is
@@ -393,20 +414,20 @@ def renormalise(pos, vel, tloc, tlast, clock, target_energy):
     is re-summed from the velocities so round-off cannot accumulate across segments.
     """
     t = clock[C_TIME]
-    for i in range(pos.shape[0]):
-        lag = t - tloc[i]
-        pos[i, 0] += vel[i, 0] * lag
-        pos[i, 1] += vel[i, 1] * lag
-        tloc[i] = 0.0
+    for i in range(d.shape[0]):
+        lag = t - d[i].t
+        d[i].x += d[i].vx * lag
+        d[i].y += d[i].vy * lag
+        d[i].t = 0.0
     energy = 0.0
-    for i in range(vel.shape[0]):
-        energy += 0.5 * (vel[i, 0] * vel[i, 0] + vel[i, 1] * vel[i, 1])
+    for i in range(d.shape[0]):
+        energy += 0.5 * (d[i].vx * d[i].vx + d[i].vy * d[i].vy)
     scale = 1.0
     if energy > 0.0:
         scale = 2.0 ** round(0.5 * math.log2(target_energy / energy))
-    for i in range(vel.shape[0]):
-        vel[i, 0] *= scale
-        vel[i, 1] *= scale
+    for i in range(d.shape[0]):
+        d[i].vx *= scale
+        d[i].vy *= scale
     for i in range(tlast.shape[0]):
         tlast[i] = (tlast[i] - t) / scale  # -inf (never collided) stays -inf
     clock[C_ELAPSED] = (clock[C_ELAPSED] + t) / scale
@@ -423,19 +444,24 @@ def renormalise(pos, vel, tloc, tlast, clock, target_energy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict_all(pos, vel, tloc, counts, cell_of, head, nxt, box, grid,
-                ev_time, ev_kind, ev_partner, ev_pcount, q, qslot, leaf_base, t):
-    n = pos.shape[0]
+def predict_all(d, ev, head, box, grid, q, qslot, leaf_base, t):
+    n = d.shape[0]
     for i in range(n):
-        predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt,
-                box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2],
-                ev_time, ev_kind, ev_partner, ev_pcount)
-    queue_build(q, qslot, leaf_base, grid[4], ev_time, n)
+        predict(i, t, d, ev, head, box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2])
+    queue_build(q, qslot, leaf_base, grid[4], ev, n)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def kinetic_energy(d):
+    energy = 0.0
+    for k in range(d.shape[0]):
+        energy += 0.5 * (d[k].vx * d[k].vx + d[k].vy * d[k].vy)
+    return energy
 
 
 # --------------------------------------------------------------------- observers
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def observe(step, t, pos, vel, tloc, image, box, clock, obs,
+def observe(step, t, d, image, box, clock, obs,
             log_e, snap_pos, snap_vel, snap_unit, snap_log_e, trace_disks, trace_vel, trace_unit):
     """Record what was asked for at this step. obs = [log stride, snapshot every, start,
     trace every, start]; 0 disables. Recording never changes the state (positions are
@@ -448,24 +474,22 @@ def observe(step, t, pos, vel, tloc, image, box, clock, obs,
         k = (step - obs[2]) // every
         if k < snap_pos.shape[0]:
             width, height = box[0], box[1]
-            for i in range(pos.shape[0]):
-                lag = t - tloc[i]
-                snap_pos[k, i, 0] = pos[i, 0] + vel[i, 0] * lag + image[i, 0] * width
-                snap_pos[k, i, 1] = pos[i, 1] + vel[i, 1] * lag + image[i, 1] * height
-                snap_vel[k, i, 0] = vel[i, 0]
-                snap_vel[k, i, 1] = vel[i, 1]
+            for i in range(d.shape[0]):
+                lag = t - d[i].t
+                snap_pos[k, i, 0] = d[i].x + d[i].vx * lag + image[i, 0] * width
+                snap_pos[k, i, 1] = d[i].y + d[i].vy * lag + image[i, 1] * height
+                snap_vel[k, i, 0] = d[i].vx
+                snap_vel[k, i, 1] = d[i].vy
             snap_unit[k] = clock[C_LOG_UNIT]
             snap_log_e[k] = math.log(clock[C_ENERGY]) + 2.0 * clock[C_LOG_UNIT]
     every = obs[3]
     if every > 0 and step >= obs[4] and (step - obs[4]) % every == 0:
         k = (step - obs[4]) // every
         if k < trace_vel.shape[0]:
-            for d in range(trace_disks.shape[0]):
-                trace_vel[k, d, 0] = vel[trace_disks[d], 0]
-                trace_vel[k, d, 1] = vel[trace_disks[d], 1]
+            for m in range(trace_disks.shape[0]):
+                trace_vel[k, m, 0] = d[trace_disks[m]].vx
+                trace_vel[k, m, 1] = d[trace_disks[m]].vy
             trace_unit[k] = clock[C_LOG_UNIT]
-
-
 # --------------------------------------------------------------------- the event loop
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
@@ -478,8 +502,7 @@ def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt, prv,
-                ev_time, ev_kind, ev_partner, ev_pcount, q, qslot, leaf_base,
+def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                 box, grid, clock, tally, obs, log_e, snap_pos, snap_vel, snap_unit,
                 snap_log_e, trace_disks, trace_vel, trace_unit, pairs):
     """Process events until tally[T_STEP] == n_stop, or an early stop (see status codes).
@@ -490,7 +513,7 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
     width, height, cw, ch = box[0], box[1], box[2], box[3]
     e, r, tc = box[4], box[5], box[6]
     ncx, ncy, periodic, count_walls, queue = grid[0], grid[1], grid[2], grid[3], grid[4]
-    n = pos.shape[0]
+    n = d.shape[0]
     # Stall detector: more than stall_limit events within STALL_SPAN (in units of a/v_rms)
     # means time has stopped (a jammed packing or inelastic collapse).
     stall_from = clock[C_STALL_FROM]
@@ -503,25 +526,24 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
     idle_limit = 1000000 + 1000 * n
     t = clock[C_TIME]
     while True:
-        t_event = q[1, 0]
-        i = int(q[1, 1])
+        t_event = q[1].time
+        i = q[1].disk
         if t_event == np.inf:
             save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
             clock[C_TIME] = t
             return NO_EVENTS
-        kind = ev_kind[i]
+        kind = ev[i].kind
         if kind == COLLISION:
-            j = ev_partner[i]
-            if counts[j] != ev_pcount[i]:
+            j = ev[i].partner
+            if d[j].count != ev[i].pcount:
                 # Stale: the partner changed course. Re-predict i from that moment.
                 tally[T_STALE] += 1
-                lag = t_event - tloc[i]
-                pos[i, 0] += vel[i, 0] * lag
-                pos[i, 1] += vel[i, 1] * lag
-                tloc[i] = t_event
-                predict(i, t_event, pos, vel, tloc, counts, cell_of, head, nxt, width, height,
-                        cw, ch, ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
-                queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
+                lag = t_event - d[i].t
+                d[i].x += d[i].vx * lag
+                d[i].y += d[i].vy * lag
+                d[i].t = t_event
+                predict(i, t_event, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+                queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
                 continue
         if t_event - stall_from <= stall_span:
             stall_events += 1
@@ -536,20 +558,20 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
         t = t_event
         tally[T_EVENTS] += 1
         tally[T_LAST_I] = i
-        lag = t - tloc[i]
-        pos[i, 0] += vel[i, 0] * lag
-        pos[i, 1] += vel[i, 1] * lag
-        tloc[i] = t
+        lag = t - d[i].t
+        d[i].x += d[i].vx * lag
+        d[i].y += d[i].vy * lag
+        d[i].t = t
         stepped = False
         if kind == COLLISION:
-            j = ev_partner[i]
+            j = ev[i].partner
             tally[T_LAST_J] = j
-            lag = t - tloc[j]
-            pos[j, 0] += vel[j, 0] * lag
-            pos[j, 1] += vel[j, 1] * lag
-            tloc[j] = t
-            dx = pos[j, 0] - pos[i, 0]
-            dy = pos[j, 1] - pos[i, 1]
+            lag = t - d[j].t
+            d[j].x += d[j].vx * lag
+            d[j].y += d[j].vy * lag
+            d[j].t = t
+            dx = d[j].x - d[i].x
+            dy = d[j].y - d[i].y
             if periodic == 1:
                 if dx > 0.5 * width:
                     dx -= width
@@ -570,9 +592,9 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
                     r_now = 1.0
             tlast[i] = t
             tlast[j] = t
-            loss, gn = collide(vel, i, j, dx / dist, dy / dist, e, r_now)
-            counts[i] += 1
-            counts[j] += 1
+            loss, gn = collide(d, i, j, dx / dist, dy / dist, e, r_now)
+            d[i].count += 1
+            d[j].count += 1
             # Kahan-compensated running energy: no drift within a segment.
             y = -loss - clock[C_ENERGY_COMP]
             total = clock[C_ENERGY] + y
@@ -585,64 +607,63 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
             tally[T_DISK] += 1
             tally[T_STEP] += 1
             stepped = True
-            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
-                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
-            predict(j, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
-                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
+            predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+            predict(j, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
             if queue == TREE:
-                tree_update_pair(q, leaf_base, i, ev_time[i], j, ev_time[j])
+                tree_update_pair(q, leaf_base, i, ev[i].time, j, ev[j].time)
             else:
-                heap_update(q, qslot, i, ev_time[i])
-                heap_update(q, qslot, j, ev_time[j])
+                heap_update(q, qslot, i, ev[i].time)
+                heap_update(q, qslot, j, ev[j].time)
         elif kind == WALL:
-            side = ev_partner[i]
-            axis = 0 if side <= RIGHT else 1
-            clock[C_WALL_IMPULSE + side] += 2.0 * abs(vel[i, axis])
-            vel[i, axis] = -vel[i, axis]
-            counts[i] += 1
+            side = ev[i].partner
+            if side <= RIGHT:
+                clock[C_WALL_IMPULSE + side] += 2.0 * abs(d[i].vx)
+                d[i].vx = -d[i].vx
+            else:
+                clock[C_WALL_IMPULSE + side] += 2.0 * abs(d[i].vy)
+                d[i].vy = -d[i].vy
+            d[i].count += 1
             tally[T_WALL] += 1
             tally[T_LAST_J] = -1 - side
             if count_walls == 1:
                 tally[T_STEP] += 1
                 stepped = True
-            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
-                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
-            queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
+            predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+            queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
         else:
-            side = ev_partner[i]
-            c = cell_of[i]
+            side = ev[i].partner
+            c = d[i].cell
             cx = c % ncx
             cy = c // ncx
             if side == RIGHT:
                 cx += 1
                 if cx == ncx:
                     cx = 0
-                    pos[i, 0] -= width
+                    d[i].x -= width
                     image[i, 0] += 1
             elif side == LEFT:
                 cx -= 1
                 if cx < 0:
                     cx = ncx - 1
-                    pos[i, 0] += width
+                    d[i].x += width
                     image[i, 0] -= 1
             elif side == TOP:
                 cy += 1
                 if cy == ncy:
                     cy = 0
-                    pos[i, 1] -= height
+                    d[i].y -= height
                     image[i, 1] += 1
             else:
                 cy -= 1
                 if cy < 0:
                     cy = ncy - 1
-                    pos[i, 1] += height
+                    d[i].y += height
                     image[i, 1] -= 1
-            cell_remove(i, cell_of, head, nxt, prv)
-            cell_insert(i, cy * ncx + cx, cell_of, head, nxt, prv)
+            cell_remove(i, d, head, prv)
+            cell_insert(i, cy * ncx + cx, d, head, prv)
             tally[T_CELL] += 1
-            predict(i, t, pos, vel, tloc, counts, cell_of, head, nxt, width, height, cw, ch,
-                    ncx, ncy, periodic, ev_time, ev_kind, ev_partner, ev_pcount)
-            queue_update(q, qslot, leaf_base, queue, i, ev_time[i])
+            predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+            queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
 
         if stepped:
             idle_events = max(0, idle_events - IDLE_LEAK)
@@ -651,13 +672,11 @@ def run_segment(n_stop, pos, vel, tloc, tlast, counts, image, cell_of, head, nxt
                 # E_running = E_0 - sum(losses) carries an absolute error ~ 1e-16 E_0, so
                 # its relative error grows like E_0 / E. Re-summing from the velocities
                 # each time E falls by a factor e keeps log E exact to ~1e-14.
-                energy = 0.0
-                for k in range(n):
-                    energy += 0.5 * (vel[k, 0] * vel[k, 0] + vel[k, 1] * vel[k, 1])
+                energy = kinetic_energy(d)
                 clock[C_ENERGY] = energy
                 clock[C_ENERGY_COMP] = 0.0
                 clock[C_RESUM_BELOW] = energy * RESUM_FACTOR
-            observe(step, t, pos, vel, tloc, image, box, clock, obs, log_e, snap_pos,
+            observe(step, t, d, image, box, clock, obs, log_e, snap_pos,
                     snap_vel, snap_unit, snap_log_e, trace_disks, trace_vel, trace_unit)
             if step >= n_stop:
                 save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
