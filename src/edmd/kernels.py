@@ -53,7 +53,7 @@ DISK = np.dtype([
     ("t", np.float64),  # local time (disks are moved lazily)
     ("nxt", np.int64),  # next disk in the same cell (-1: last)
     ("count", np.int64),  # number of velocity changes: invalidates partners' predictions
-    ("cell", np.int64),
+    ("cx", np.int32), ("cy", np.int32),  # cell column and row (no division to find them)
 ])
 # Each disk's one predicted event: what the popped disk reads first.
 EVENT = np.dtype([("time", np.float64), ("kind", np.int64), ("partner", np.int64),
@@ -165,9 +165,8 @@ def predict(i, t, d, ev, head,
     y = d[i].y
     vx = d[i].vx
     vy = d[i].vy
-    c = d[i].cell
-    cx = c % ncx
-    cy = c // ncx
+    cx = np.int64(d[i].cx)
+    cy = np.int64(d[i].cy)
 
     # Leaving the cell, or a wall in the outermost cells. A disk slightly outside its cell
     # by round-off gets dt = 0 and crosses at once.
@@ -374,22 +373,24 @@ def queue_build(q, qslot, leaf_base, queue, ev, n):
 
 # --------------------------------------------------------------------- cell grid
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def cell_insert(i, c, d, head, prv):
+def cell_insert(i, cx, cy, ncx, d, head, prv):
+    c = cy * ncx + cx
     d[i].nxt = head[c]
     prv[i] = -1
     if head[c] >= 0:
         prv[head[c]] = i
     head[c] = i
-    d[i].cell = c
+    d[i].cx = cx
+    d[i].cy = cy
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def cell_remove(i, d, head, prv):
+def cell_remove(i, ncx, d, head, prv):
     nxt = d[i].nxt
     if prv[i] >= 0:
         d[prv[i]].nxt = nxt
     else:
-        head[d[i].cell] = nxt
+        head[np.int64(d[i].cy) * ncx + d[i].cx] = nxt
     if nxt >= 0:
         prv[nxt] = prv[i]
 
@@ -401,7 +402,7 @@ def grid_build(d, box, grid, head, prv):
     for i in range(d.shape[0]):
         cx = min(max(int(math.floor(d[i].x / box[2])), 0), ncx - 1)
         cy = min(max(int(math.floor(d[i].y / box[3])), 0), ncy - 1)
-        cell_insert(i, cy * ncx + cx, d, head, prv)
+        cell_insert(i, cx, cy, ncx, d, head, prv)
 
 
 # --------------------------------------------------------------------- renormalisation
@@ -467,7 +468,9 @@ def observe(step, t, d, image, box, clock, obs,
     trace every, start]; 0 disables. Recording never changes the state (positions are
     extrapolated into the output), so observers cannot perturb a trajectory."""
     stride = obs[0]
-    if stride > 0 and step % stride == 0:
+    if stride == 1:  # the usual case, without an integer division per step
+        log_e[step] = math.log(clock[C_ENERGY]) + 2.0 * clock[C_LOG_UNIT]
+    elif stride > 0 and step % stride == 0:
         log_e[step // stride] = math.log(clock[C_ENERGY]) + 2.0 * clock[C_LOG_UNIT]
     every = obs[1]
     if every > 0 and step >= obs[2] and (step - obs[2]) % every == 0:
@@ -520,6 +523,8 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
     stall_span = clock[C_STALL_SPAN]
     stall_events = int(clock[C_STALL_EVENTS])
     stall_limit = 1000 + 10 * n
+    # a/v_rms changes slowly: refreshed when E is re-summed (each e-fold), not per event.
+    span_now = STALL_SPAN * math.sqrt(n / (2.0 * clock[C_ENERGY]))
     # Leaky bucket of events that are not steps: it trips when a run averages more than
     # IDLE_LEAK such events per step for long (a lone disk, or streams that never meet).
     idle_events = int(clock[C_IDLE_EVENTS])
@@ -553,7 +558,7 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                 return STALLED
         else:
             stall_from = t_event
-            stall_span = STALL_SPAN * math.sqrt(n / (2.0 * clock[C_ENERGY]))
+            stall_span = span_now
             stall_events = 0
         t = t_event
         tally[T_EVENTS] += 1
@@ -632,9 +637,8 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
             queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
         else:
             side = ev[i].partner
-            c = d[i].cell
-            cx = c % ncx
-            cy = c // ncx
+            cx = np.int64(d[i].cx)
+            cy = np.int64(d[i].cy)
             if side == RIGHT:
                 cx += 1
                 if cx == ncx:
@@ -659,8 +663,8 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                     cy = ncy - 1
                     d[i].y += height
                     image[i, 1] -= 1
-            cell_remove(i, d, head, prv)
-            cell_insert(i, cy * ncx + cx, d, head, prv)
+            cell_remove(i, ncx, d, head, prv)
+            cell_insert(i, cx, cy, ncx, d, head, prv)
             tally[T_CELL] += 1
             predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
             queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
@@ -676,6 +680,7 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                 clock[C_ENERGY] = energy
                 clock[C_ENERGY_COMP] = 0.0
                 clock[C_RESUM_BELOW] = energy * RESUM_FACTOR
+                span_now = STALL_SPAN * math.sqrt(n / (2.0 * energy))
             observe(step, t, d, image, box, clock, obs, log_e, snap_pos,
                     snap_vel, snap_unit, snap_log_e, trace_disks, trace_vel, trace_unit)
             if step >= n_stop:
