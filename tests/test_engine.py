@@ -84,6 +84,32 @@ def test_long_run_keeps_log_energy_and_no_overlap():
     assert run.counters["renormalisations"] >= 5
 
 
+def test_periodic_dense_run_keeps_no_overlap_across_the_seam():
+    """Disks in the outermost cells of a periodic box test their neighbours' images across
+    the seam (a separate code path): 2e5 elastic collisions at area fraction 0.72, no pair
+    closer than 2a(1 - 1e-9) under the minimum image in any snapshot. (Elastic: with e < 1
+    the periodic lattice organises into sliding rows that stop colliding.)"""
+    phi = math.sqrt(math.pi / (2 * math.sqrt(3) * 0.72))
+    spec = RunSpec(geometry="tight", phi=phi, boundary="periodic", tangential_restitution=1.0,
+                   collisions=200_000, snapshot_every=10_000)
+    run = simulate(spec)
+    w, h = run.box_width, run.box_height
+    for p in run.snapshots.positions:
+        assert min_pair_distance(p, w, h) >= 2 * (1 - 1e-9)
+
+
+def test_overlapping_disks_that_overfill_a_cell_are_a_clear_error():
+    """Five centres in one cell cannot be hard disks (cell_capacity): refused by name."""
+    from edmd.engine import Simulation, SimulationError
+
+    spec = RunSpec(geometry="random", n_disks=5, area_fraction=0.05, collisions=10)
+    pos = np.full((5, 2), 5.0) + 0.01 * np.arange(5)[:, None]
+    vel = np.ones((5, 2))
+    sim = Simulation(spec, pos, vel, 20.0, 20.0)
+    with pytest.raises(SimulationError, match="does not fit into its cell"):
+        sim.start()
+
+
 def test_dilute_dissipation_rate():
     """Molecular chaos (dilute periodic gas, area fraction 0.02, N = 256): mean loss per
     collision (1 - e^2) T / 2, so eps = (1 - e^2) / (2N) (MODEL.md) within 3%.

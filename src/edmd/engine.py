@@ -46,11 +46,11 @@ class Simulation:
         self.disks = np.zeros(n, K.DISK)  # one record (cache line) per disk
         self.disks["x"], self.disks["y"] = np.asarray(positions, np.float64).T
         self.disks["vx"], self.disks["vy"] = np.asarray(velocities, np.float64).T
-        self.disks["nxt"] = -1
-        self.tlast = np.full(n, -np.inf)  # time of each disk's last disk-disk collision
+        self.disks["tlast"] = -np.inf  # never collided
         self.image = np.zeros((n, 2), np.int64)
-        self.head = np.full(ncx * ncy, -1, np.int64)
-        self.prv = np.full(n, -1, np.int64)
+        cap = K.cell_capacity(width / ncx, height / ncy)
+        self.cells = np.zeros((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
+        self.near = np.zeros(K.NEAR_SIZE, np.uint32)  # scratch: a prediction's candidates
         self.events = np.zeros(n, K.EVENT)
         self.leaf_base = K.leaf_base_for(n)
         self.tree = np.zeros(K.queue_rows(n), K.NODE)  # (time, disk) rows of the queue
@@ -96,18 +96,22 @@ class Simulation:
         """Build the cell grid, normalise and record step 0."""
         if not np.any(self.vel):
             raise SimulationError("all velocities are zero: nothing would ever happen")
-        K.grid_build(self.disks, self.box, self.grid, self.head, self.prv)
-        K.renormalise(self.disks, self.tlast, self.clock, self.target_energy)
+        full = K.grid_build(self.disks, self.box, self.grid, self.cells)
+        if full >= 0:
+            raise SimulationError(f"disk {full} does not fit into its cell: more than "
+                                  f"{self.cells.shape[1] - 1} disk centres in one cell means the disks "
+                                  "overlap")
+        K.renormalise(self.disks, self.clock, self.target_energy)
         self._observe_now()
 
     def renormalise(self):
-        K.renormalise(self.disks, self.tlast, self.clock, self.target_energy)
+        K.renormalise(self.disks, self.clock, self.target_energy)
         self.tally[K.T_RENORM] += 1
         self.queue_ready = False
 
     def _rebuild_queue(self):
-        K.predict_all(self.disks, self.events, self.head, self.box, self.grid, self.tree,
-                      self.qslot, self.leaf_base, 0.0)
+        K.predict_all(self.disks, self.events, self.cells, self.near, self.box, self.grid,
+                      self.tree, self.qslot, self.leaf_base, 0.0)
 
     @property
     def step(self) -> int:
@@ -128,8 +132,8 @@ class Simulation:
                 self.queue_ready = True
             t0 = time.perf_counter()
             status = K.run_segment(
-                min(n_stop, self.segment_end), self.disks, self.events, self.tlast,
-                self.image, self.head, self.prv, self.tree, self.qslot, self.leaf_base,
+                min(n_stop, self.segment_end), self.disks, self.events, self.image,
+                self.cells, self.near, self.tree, self.qslot, self.leaf_base,
                 self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
                 self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,
                 self.trace_disks, self.trace_vel, self.trace_unit, self.pairs)
@@ -150,6 +154,10 @@ class Simulation:
                 "stalled: time stopped advancing over many consecutive events (a jammed "
                 "packing, e.g. phi = 1 with the tight geometry, or inelastic collapse with "
                 f"normal_restitution < 1); {where}")
+        if status == K.CELL_FULL:
+            raise SimulationError(
+                f"disk {i} does not fit into the cell it moved into: more than {self.cells.shape[1] - 1} "
+                f"disk centres in one cell means the disks overlap; after {self.step} steps")
         if status == K.NO_EVENTS:
             raise SimulationError(f"no further event is possible: every disk is at rest or "
                                   f"moves into nothing; {where}")

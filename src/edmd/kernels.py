@@ -22,7 +22,10 @@ tangential restitution. Radius a = 1, so contact distance sigma = 2.
 import math
 
 import numpy as np
-from numba import njit
+from llvmlite import ir
+from numba import njit, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 RADIUS = 1.0
 SIGMA2 = 4.0  # squared contact distance (2a)^2
@@ -42,6 +45,24 @@ LOG_DROP = 1  # energy fell enough that velocities should be renormalised
 STALLED = 2  # too many consecutive events without time advancing (jammed or collapsing)
 NO_EVENTS = 3  # no disk will ever move into anything (e.g. all velocities zero)
 NO_PROGRESS = 4  # many events but no step (e.g. a single disk with count_walls off)
+CELL_FULL = 5  # more disk centres in one cell than it can hold: the disks overlap
+
+# Cell grid: row c of the int32 array `cells` is [count, member, ..., member], with room
+# for cell_capacity(...) members. A prediction copies the 3x3 block's rows whole into the
+# scratch list `near` and advances by each count, so no branch depends on how many disks a
+# cell holds (with linked lists every cell's loop exit was a coin flip the CPU
+# mispredicted: 12% of the time at N = 256).
+MAX_CELL_CAP = 7
+NEAR_SIZE = 9 * MAX_CELL_CAP  # the ninth row copy may write a whole row past the last member
+
+
+def cell_capacity(cw, ch):
+    """Most non-overlapping disk centres a cw x ch cell can hold (cells are 2a to 4a wide).
+    Cells narrower than 2 sqrt(2) a: 4 (of 5 points in a square of side s two are within
+    s / sqrt(2), by pigeonhole on its quarters), the usual case, and a short row keeps the
+    grid small at large N. Otherwise the centres' region, cut to under 2a by walls in boxes
+    below 4a, holds at most (w + 2a)(h + 2a) / (pi a^2) < 8 disks."""
+    return 4 if max(cw, ch) < 2.8 else MAX_CELL_CAP
 
 # Memory layout: array-of-structs records, one cache line per disk. Predicting a disk reads
 # every neighbour's position, velocity, local time and cell-list link: with one array per
@@ -51,8 +72,11 @@ DISK = np.dtype([
     ("x", np.float64), ("y", np.float64),  # position at the disk's local time t
     ("vx", np.float64), ("vy", np.float64),
     ("t", np.float64),  # local time (disks are moved lazily)
-    ("nxt", np.int64),  # next disk in the same cell (-1: last)
-    ("count", np.int64),  # number of velocity changes: invalidates partners' predictions
+    ("tlast", np.float64),  # time of the last disk-disk collision (TC model)
+    # Velocity changes so far: a partner's prediction is stale if this changed. int32 wraps
+    # after 2^32 changes, which only matters if exactly 2^32 happen between two looks.
+    ("count", np.int32),
+    ("slot", np.int32),  # column of the disk in its cell's row of `cells`
     ("cx", np.int32), ("cy", np.int32),  # cell column and row (no division to find them)
 ])
 # Each disk's one predicted event: what the popped disk reads first.
@@ -85,6 +109,10 @@ CLOCK_SIZE = 16
 RESUM_FACTOR = math.exp(-1.0)
 IDLE_LEAK = 10000
 STALL_SPAN = 1e-12
+# Software prefetching pays once the state outgrows the L2 cache (~150 bytes per disk
+# against 2-4 MB); below that it is only extra instructions (-3% at N = 256).
+PREFETCH_FROM_N = 32768
+PREFETCH_LEVELS = 8  # queue levels prefetched per event (the upper ones stay cached)
 
 # Slots of the int64 "tally" array.
 T_STEP = 0  # n_col: disk-disk collisions (plus wall hits if count_walls)
@@ -100,6 +128,30 @@ TALLY_SIZE = 9
 
 # Slots of the int64 "grid" array: ncx, ncy, periodic, count_walls, queue design.
 # Slots of the float64 "box" array: width, height, cell width, cell height, e, r.
+
+
+# --------------------------------------------------------------------- prefetch
+@intrinsic
+def prefetch(typingctx, arr, idx):
+    """Ask the CPU to start loading arr[idx] into cache (no effect on results). At large N
+    each neighbour's record is a cache miss; issuing all of them before the first is used
+    overlaps their latencies instead of paying them one after another."""
+    if not isinstance(arr, types.Array) or not isinstance(idx, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]],
+                                       wraparound=False)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])  # read, keep
+        return context.get_dummy_value()
+
+    return types.void(arr, idx), codegen
 
 
 # --------------------------------------------------------------------- collision rule
@@ -155,7 +207,76 @@ def pair_time(dx, dy, dvx, dvy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def predict(i, t, d, ev, head,
+def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, kind, partner):
+    """Earliest collision with the members of the 3x3 block around cell (cx, cy), no
+    periodic image involved (cells beyond a wall are skipped). The members are first
+    gathered into `near`, each cell's row copied whole and the fill advanced by its count,
+    so the only data-dependent loop exit is the last one."""
+    nb = 0
+    cap = cells.shape[1] - 1
+    for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
+        for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+            row = ky * ncx + kx
+            if cap == 4:  # the usual grid: a fixed-length copy the compiler unrolls
+                for s in range(4):
+                    near[nb + s] = cells[row, 1 + s]
+            else:
+                for s in range(cap):
+                    near[nb + s] = cells[row, 1 + s]
+            nb += cells[row, 0]
+    if d.shape[0] >= PREFETCH_FROM_N:
+        for k in range(nb):
+            prefetch(d, near[k])
+    # The disk itself is among them: lag 0, dx = dy = dv = 0, so b = 0 and it is a miss.
+    for k in range(nb):
+        j = near[k]
+        lag = t - d[j].t
+        dx = x - (d[j].x + d[j].vx * lag)
+        dy = y - (d[j].y + d[j].vy * lag)
+        dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+        if dt < best:
+            best, kind, partner = dt, COLLISION, j
+    return best, kind, partner
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx, ncy,
+                        best, kind, partner):
+    """The same for a disk in the outermost ring of cells of a periodic box: neighbour
+    cells across the seam are periodic images, shifted by a box length."""
+    for ddy in range(-1, 2):
+        ky = cy + ddy
+        shift_y = 0.0
+        if ky < 0:
+            ky += ncy
+            shift_y = -height
+        elif ky >= ncy:
+            ky -= ncy
+            shift_y = height
+        for ddx in range(-1, 2):
+            kx = cx + ddx
+            shift_x = 0.0
+            if kx < 0:
+                kx += ncx
+                shift_x = -width
+            elif kx >= ncx:
+                kx -= ncx
+                shift_x = width
+            row = ky * ncx + kx
+            for s in range(1, cells[row, 0] + 1):
+                j = cells[row, s]
+                if j != i:
+                    lag = t - d[j].t
+                    dx = x - (d[j].x + d[j].vx * lag + shift_x)
+                    dy = y - (d[j].y + d[j].vy * lag + shift_y)
+                    dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+                    if dt < best:
+                        best, kind, partner = dt, COLLISION, j
+    return best, kind, partner
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def predict(i, t, d, ev, cells, near,
             width, height, cw, ch, ncx, ncy, periodic):
     """Find disk i's earliest event after time t (disk i must be at time t).
 
@@ -203,42 +324,12 @@ def predict(i, t, d, ev, head,
             best, kind, partner = dt, k, BOTTOM
 
     # Collisions with disks in the 3x3 block of cells (cells are at least one diameter).
-    for ddy in range(-1, 2):
-        ky = cy + ddy
-        shift_y = 0.0
-        if ky < 0:
-            if periodic == 0:
-                continue
-            ky += ncy
-            shift_y = -height
-        elif ky >= ncy:
-            if periodic == 0:
-                continue
-            ky -= ncy
-            shift_y = height
-        for ddx in range(-1, 2):
-            kx = cx + ddx
-            shift_x = 0.0
-            if kx < 0:
-                if periodic == 0:
-                    continue
-                kx += ncx
-                shift_x = -width
-            elif kx >= ncx:
-                if periodic == 0:
-                    continue
-                kx -= ncx
-                shift_x = width
-            j = head[ky * ncx + kx]
-            while j >= 0:
-                if j != i:
-                    lag = t - d[j].t
-                    dx = x - (d[j].x + d[j].vx * lag + shift_x)
-                    dy = y - (d[j].y + d[j].vy * lag + shift_y)
-                    dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
-                    if dt < best:
-                        best, kind, partner = dt, COLLISION, j
-                j = d[j].nxt
+    if periodic != 0 and (cx == 0 or cx == ncx - 1 or cy == 0 or cy == ncy - 1):
+        best, kind, partner = nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy,
+                                                  width, height, ncx, ncy, best, kind, partner)
+    else:
+        best, kind, partner = nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy,
+                                               ncx, ncy, best, kind, partner)
 
     ev[i].time = t + best
     ev[i].kind = kind
@@ -373,41 +464,47 @@ def queue_build(q, qslot, leaf_base, queue, ev, n):
 
 # --------------------------------------------------------------------- cell grid
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def cell_insert(i, cx, cy, ncx, d, head, prv):
+def cell_insert(i, cx, cy, ncx, d, cells):
+    """Append disk i to cell (cx, cy). False if the cell is full (see cell_capacity)."""
     c = cy * ncx + cx
-    d[i].nxt = head[c]
-    prv[i] = -1
-    if head[c] >= 0:
-        prv[head[c]] = i
-    head[c] = i
+    k = cells[c, 0] + 1
+    if k >= cells.shape[1]:
+        return False
+    cells[c, 0] = k
+    cells[c, k] = i
+    d[i].slot = k
     d[i].cx = cx
     d[i].cy = cy
+    return True
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def cell_remove(i, ncx, d, head, prv):
-    nxt = d[i].nxt
-    if prv[i] >= 0:
-        d[prv[i]].nxt = nxt
-    else:
-        head[np.int64(d[i].cy) * ncx + d[i].cx] = nxt
-    if nxt >= 0:
-        prv[nxt] = prv[i]
+def cell_remove(i, ncx, d, cells):
+    """Take disk i out of its cell: the cell's last member moves into i's slot."""
+    c = np.int64(d[i].cy) * ncx + d[i].cx
+    k = cells[c, 0]
+    last = cells[c, k]
+    cells[c, d[i].slot] = last
+    d[last].slot = d[i].slot
+    cells[c, 0] = k - 1
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def grid_build(d, box, grid, head, prv):
-    head[:] = -1
+def grid_build(d, box, grid, cells):
+    """Sort the disks into cells; -1 if all fit, else the first disk that did not."""
+    cells[:, :] = 0
     ncx, ncy = grid[0], grid[1]
     for i in range(d.shape[0]):
         cx = min(max(int(math.floor(d[i].x / box[2])), 0), ncx - 1)
         cy = min(max(int(math.floor(d[i].y / box[3])), 0), ncy - 1)
-        cell_insert(i, cx, cy, ncx, d, head, prv)
+        if not cell_insert(i, cx, cy, ncx, d, cells):
+            return i
+    return -1
 
 
 # --------------------------------------------------------------------- renormalisation
 @njit(cache=True, error_model="numpy", _nrt=False)
-def renormalise(d, tlast, clock, target_energy):
+def renormalise(d, clock, target_energy):
     """Bring every disk to now, restart the clock at 0 and rescale velocities.
 
     The scale factor is a power of two, so rescaling is exact and the event sequence is
@@ -429,8 +526,8 @@ def renormalise(d, tlast, clock, target_energy):
     for i in range(d.shape[0]):
         d[i].vx *= scale
         d[i].vy *= scale
-    for i in range(tlast.shape[0]):
-        tlast[i] = (tlast[i] - t) / scale  # -inf (never collided) stays -inf
+    for i in range(d.shape[0]):
+        d[i].tlast = (d[i].tlast - t) / scale  # -inf (never collided) stays -inf
     clock[C_ELAPSED] = (clock[C_ELAPSED] + t) / scale
     clock[C_VIRIAL] *= scale
     for k in range(4):
@@ -445,10 +542,11 @@ def renormalise(d, tlast, clock, target_energy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict_all(d, ev, head, box, grid, q, qslot, leaf_base, t):
+def predict_all(d, ev, cells, near, box, grid, q, qslot, leaf_base, t):
     n = d.shape[0]
     for i in range(n):
-        predict(i, t, d, ev, head, box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2])
+        predict(i, t, d, ev, cells, near, box[0], box[1], box[2], box[3],
+                grid[0], grid[1], grid[2])
     queue_build(q, qslot, leaf_base, grid[4], ev, n)
 
 
@@ -505,7 +603,7 @@ def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
+def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
                 box, grid, clock, tally, obs, log_e, snap_pos, snap_vel, snap_unit,
                 snap_log_e, trace_disks, trace_vel, trace_unit, pairs):
     """Process events until tally[T_STEP] == n_stop, or an early stop (see status codes).
@@ -529,6 +627,7 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
     # IDLE_LEAK such events per step for long (a lone disk, or streams that never meet).
     idle_events = int(clock[C_IDLE_EVENTS])
     idle_limit = 1000000 + 1000 * n
+    far = n >= PREFETCH_FROM_N
     t = clock[C_TIME]
     while True:
         t_event = q[1].time
@@ -537,9 +636,22 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
             save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
             clock[C_TIME] = t
             return NO_EVENTS
+        if far:
+            # Start the cache misses this event will take, all at once: the disk, and the
+            # lower levels of its queue path (the upper ones stay cached).
+            prefetch(d, i)
+            node = leaf_base + i
+            for _ in range(PREFETCH_LEVELS):
+                prefetch(q, node)
+                node >>= 1
         kind = ev[i].kind
         if kind == COLLISION:
             j = ev[i].partner
+            if far:
+                node = leaf_base + j
+                for _ in range(PREFETCH_LEVELS):
+                    prefetch(q, node)
+                    node >>= 1
             if d[j].count != ev[i].pcount:
                 # Stale: the partner changed course. Re-predict i from that moment.
                 tally[T_STALE] += 1
@@ -547,7 +659,8 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                 d[i].x += d[i].vx * lag
                 d[i].y += d[i].vy * lag
                 d[i].t = t_event
-                predict(i, t_event, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+                predict(i, t_event, d, ev, cells, near, width, height, cw, ch,
+                        ncx, ncy, periodic)
                 queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
                 continue
         if t_event - stall_from <= stall_span:
@@ -593,10 +706,10 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                 # collides elastically in the normal direction, which stops inelastic
                 # collapse. tc is in units of a / v_rms of the current state.
                 tc_now = tc * math.sqrt(n / (2.0 * clock[C_ENERGY]))
-                if t - tlast[i] < tc_now or t - tlast[j] < tc_now:
+                if t - d[i].tlast < tc_now or t - d[j].tlast < tc_now:
                     r_now = 1.0
-            tlast[i] = t
-            tlast[j] = t
+            d[i].tlast = t
+            d[j].tlast = t
             loss, gn = collide(d, i, j, dx / dist, dy / dist, e, r_now)
             d[i].count += 1
             d[j].count += 1
@@ -612,8 +725,10 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
             tally[T_DISK] += 1
             tally[T_STEP] += 1
             stepped = True
-            predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
-            predict(j, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+            predict(i, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+                    periodic)
+            predict(j, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+                    periodic)
             if queue == TREE:
                 tree_update_pair(q, leaf_base, i, ev[i].time, j, ev[j].time)
             else:
@@ -633,7 +748,8 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
             if count_walls == 1:
                 tally[T_STEP] += 1
                 stepped = True
-            predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+            predict(i, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+                    periodic)
             queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
         else:
             side = ev[i].partner
@@ -663,10 +779,14 @@ def run_segment(n_stop, d, ev, tlast, image, head, prv, q, qslot, leaf_base,
                     cy = ncy - 1
                     d[i].y += height
                     image[i, 1] -= 1
-            cell_remove(i, ncx, d, head, prv)
-            cell_insert(i, cx, cy, ncx, d, head, prv)
+            cell_remove(i, ncx, d, cells)
+            if not cell_insert(i, cx, cy, ncx, d, cells):
+                save_detectors(clock, stall_from, stall_span, stall_events, idle_events)
+                clock[C_TIME] = t
+                return CELL_FULL
             tally[T_CELL] += 1
-            predict(i, t, d, ev, head, width, height, cw, ch, ncx, ncy, periodic)
+            predict(i, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+                    periodic)
             queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
 
         if stepped:
