@@ -99,8 +99,8 @@ class Simulation:
         full = K.grid_build(self.disks, self.box, self.grid, self.cells)
         if full >= 0:
             raise SimulationError(f"disk {full} does not fit into its cell: more than "
-                                  f"{self.cells.shape[1] - 1} disk centres in one cell means the disks "
-                                  "overlap")
+                                  f"{self.cells.shape[1] - 1} disk centres in one cell means "
+                                  "the disks overlap")
         K.renormalise(self.disks, self.clock, self.target_energy)
         self._observe_now()
 
@@ -156,8 +156,9 @@ class Simulation:
                 f"normal_restitution < 1); {where}")
         if status == K.CELL_FULL:
             raise SimulationError(
-                f"disk {i} does not fit into the cell it moved into: more than {self.cells.shape[1] - 1} "
-                f"disk centres in one cell means the disks overlap; after {self.step} steps")
+                f"disk {i} does not fit into the cell it moved into: more than "
+                f"{self.cells.shape[1] - 1} disk centres in one cell means the disks overlap; "
+                f"after {self.step} steps")
         if status == K.NO_EVENTS:
             raise SimulationError(f"no further event is possible: every disk is at rest or "
                                   f"moves into nothing; {where}")
