@@ -276,6 +276,21 @@ def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
+    """Along one axis: (time, kind, side) of leaving cell c at speed v, or of hitting the
+    wall if c is an outermost cell of a walled box; (inf, NO_EVENT, -1) if v = 0.
+    Branch-free: the sign of v is a coin flip the branch predictor would lose."""
+    up = v > 0.0
+    wall = (periodic == 0) & ((c == nc - 1) if up else (c == 0))
+    edge_cell = (c + 1) * cell_size if up else c * cell_size
+    edge_wall = size - RADIUS if up else RADIUS
+    dt = max(((edge_wall if wall else edge_cell) - p) / v, 0.0)
+    moving = v != 0.0
+    return ((dt if moving else np.inf), ((WALL if wall else CELL) if moving else NO_EVENT),
+            ((high_side if up else low_side) if moving else -1))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def predict(i, t, d, ev, cells, near,
             width, height, cw, ch, ncx, ncy, periodic):
     """Find disk i's earliest event after time t (disk i must be at time t).
@@ -290,38 +305,11 @@ def predict(i, t, d, ev, cells, near,
     cy = np.int64(d[i].cy)
 
     # Leaving the cell, or a wall in the outermost cells. A disk slightly outside its cell
-    # by round-off gets dt = 0 and crosses at once.
-    best = np.inf
-    kind = NO_EVENT
-    partner = -1
-    if vx > 0.0:
-        if cx == ncx - 1 and periodic == 0:
-            dt, k = (width - RADIUS - x) / vx, WALL
-        else:
-            dt, k = ((cx + 1) * cw - x) / vx, CELL
-        best, kind, partner = max(dt, 0.0), k, RIGHT
-    elif vx < 0.0:
-        if cx == 0 and periodic == 0:
-            dt, k = (RADIUS - x) / vx, WALL
-        else:
-            dt, k = (cx * cw - x) / vx, CELL
-        best, kind, partner = max(dt, 0.0), k, LEFT
-    if vy > 0.0:
-        if cy == ncy - 1 and periodic == 0:
-            dt, k = (height - RADIUS - y) / vy, WALL
-        else:
-            dt, k = ((cy + 1) * ch - y) / vy, CELL
-        dt = max(dt, 0.0)
-        if dt < best:
-            best, kind, partner = dt, k, TOP
-    elif vy < 0.0:
-        if cy == 0 and periodic == 0:
-            dt, k = (RADIUS - y) / vy, WALL
-        else:
-            dt, k = (cy * ch - y) / vy, CELL
-        dt = max(dt, 0.0)
-        if dt < best:
-            best, kind, partner = dt, k, BOTTOM
+    # by round-off gets dt = 0 and crosses at once. Ties go to x.
+    best, kind, partner = exit_time(x, vx, cx, ncx, width, cw, periodic, LEFT, RIGHT)
+    dt, k, side = exit_time(y, vy, cy, ncy, height, ch, periodic, BOTTOM, TOP)
+    if dt < best:
+        best, kind, partner = dt, k, side
 
     # Collisions with disks in the 3x3 block of cells (cells are at least one diameter).
     if periodic != 0 and (cx == 0 or cx == ncx - 1 or cy == 0 or cy == ncy - 1):
