@@ -122,3 +122,42 @@ def test_saved_figures_are_byte_identical(tmp_path):
         plt.close(fig)
         blobs.append([p.read_bytes() for p in paths])
     assert blobs[0] == blobs[1]
+
+
+def test_save_draws_each_file_once_and_keeps_the_tight_box(tmp_path):
+    """bbox_inches="tight" or a layout engine left on would draw every file twice."""
+    import matplotlib.pyplot as plt
+    from PIL import Image
+
+    from edmd.plots.spectrum import spectrum_figure
+
+    fig = spectrum_figure({"paper_tight": _spectrum(np.random.default_rng(3))})
+    engine = fig.get_layout_engine()
+    draws = []
+    fig.canvas.mpl_connect("draw_event", lambda event: draws.append(event))
+    save(fig, [tmp_path / "s.pdf", tmp_path / "s.png"])
+    assert len(draws) == 2
+    assert fig.get_layout_engine() is engine
+    box = fig.get_tightbbox().padded(plt.rcParams["savefig.pad_inches"])
+    width, height = Image.open(tmp_path / "s.png").size
+    dpi = plt.rcParams["savefig.dpi"]
+    assert abs(width - box.width * dpi) <= 1 and abs(height - box.height * dpi) <= 1
+    plt.close(fig)
+
+
+def test_pdf_fonts_are_embedded_once_each(tmp_path):
+    """ps.fonttype follows pdf.fonttype (edmd.mplstyle): this matplotlib sizes the PDF's
+    font subsets by it, and otherwise embeds a second copy of a font for its Greek glyphs."""
+    import re
+
+    import matplotlib.pyplot as plt
+
+    from edmd.plots.pdf import pdf_figure
+
+    fig = pdf_figure([dict(paper=_pdf(INFO, 2.0), control=_pdf(CONTROL, 0.0))])
+    save(fig, tmp_path / "p.pdf")
+    plt.close(fig)
+    assert plt.rcParams["ps.fonttype"] == plt.rcParams["pdf.fonttype"] == 42
+    # One subset tag (ABCDEF+) per embedded copy; the Greek of $\phi$ is in the oblique font.
+    copies = set(re.findall(rb"/BaseFont /([A-Z]{6}\+[\w-]+)", (tmp_path / "p.pdf").read_bytes()))
+    assert len([c for c in copies if c.endswith(b"+DejaVuSans-Oblique")]) == 1

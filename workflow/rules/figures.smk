@@ -1,6 +1,6 @@
 # Figures are drawn by config figure_jobs jobs (one Python process each, a rule figures_<k>
 # per job; a job of one figure is named after it). Measured: the imports, the preamble and
-# matplotlib's first draw cost a second per process, a figure 0.3-1 s, so one job per core
+# matplotlib's first draw cost a second per process, a figure 0.5-1.7 s, so one job per core
 # is fastest locally; figure_jobs: 8 gives one job per figure (a restyled figure then reruns
 # alone). Each figure still has one function in src/edmd/plots/ and one PDF + PNG pair.
 

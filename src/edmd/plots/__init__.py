@@ -29,15 +29,43 @@ def use_style():
 
 
 def save(fig, paths):
-    """Write `fig` to every path (.pdf or .png), reproducibly byte for byte."""
-    for path in [paths] if isinstance(paths, (str, Path)) else paths:
-        path = str(path)
-        if path.endswith(".pdf"):
-            fig.savefig(path, metadata=PDF_METADATA)
-        elif path.endswith(".png"):
-            fig.savefig(path, metadata=PNG_METADATA)
-        else:
-            raise ValueError(f"{path}: figures are written as .pdf or .png")
+    """Write `fig` to every path (.pdf or .png), reproducibly byte for byte.
+
+    The figure is laid out and its tight bounding box found once for all files: with
+    bbox_inches="tight" every savefig would run the constrained layout and draw twice,
+    which cost more than the drawing itself."""
+    import matplotlib as mpl
+
+    paths = [paths] if isinstance(paths, (str, Path)) else paths
+    engine = fig.get_layout_engine()
+    bbox = _layout(fig, engine)
+    # Saving without any layout engine: with one (even the "none" placeholder) savefig draws
+    # the figure once more; the style's constrained_layout.use would bring one back.
+    with mpl.rc_context({"figure.constrained_layout.use": False, "figure.autolayout": False}):
+        fig.set_layout_engine(None)
+        try:
+            for path in map(str, paths):
+                if path.endswith(".pdf"):
+                    fig.savefig(path, bbox_inches=bbox, metadata=PDF_METADATA)
+                elif path.endswith(".png"):
+                    fig.savefig(path, bbox_inches=bbox, metadata=PNG_METADATA)
+                else:
+                    raise ValueError(f"{path}: figures are written as .pdf or .png")
+        finally:
+            fig.set_layout_engine(engine)
+
+
+def _layout(fig, engine):
+    """Run the layout engine; return what savefig(bbox_inches="tight") would crop to."""
+    import matplotlib as mpl
+
+    # Twice, as when each of the two files laid the figure out: where a title is wider than
+    # its axes, one pass of the constrained layout leaves the margins short (Fig. 5's panel
+    # labels then touch their titles).
+    if engine is not None:
+        for _ in range(2):
+            engine.execute(fig)
+    return fig.get_tightbbox().padded(mpl.rcParams["savefig.pad_inches"])
 
 
 def describe(info: dict, seeds: bool = True, multiline: bool = True) -> str:
