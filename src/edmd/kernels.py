@@ -290,7 +290,9 @@ def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
             ((high_side if up else low_side) if moving else -1))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+# Not inlined: run_segment calls it from five places, and inlining it into each made the
+# kernels take 28 s instead of 8 s to compile, for no measurable speed.
+@njit(cache=True, error_model="numpy", _nrt=False)
 def predict(i, t, d, ev, cells, near,
             width, height, cw, ch, ncx, ncy, periodic):
     """Find disk i's earliest event after time t (disk i must be at time t).
