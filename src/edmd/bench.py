@@ -9,29 +9,31 @@ and, beside it, the CPU time of the calling thread over the same stretch (the ma
 shared, so the CPU-time rate is the steadier number). The boxes are the paper's: walls, the
 tight lattice of lx = ly = sqrt(N) disks, phi solved for the requested area fraction.
 
-Optimisation notes, round 2 (CPU-time rates, N = 256 tight phi = 1.1 walls e = 0.5, 2e6
-timed collisions, old and new kernels run alternately on a loaded 2-core machine; every
-kept change leaves record_pairs, log E, snapshots, traces and final positions bit-identical
-at N = 256 and 4096, both area fractions, and a periodic box):
-- kept: box/grid passed to predict as scalars, and one joint tree update for the two
-  colliding disks (their paths are replayed up to where they meet, the rest once).
-  N = 256: 2.04 -> 2.04-2.08 M/s (within noise); area fraction 0.39: 1.66 -> 1.69;
-  N = 10^6: 0.37-0.38 -> 0.39-0.40 M/s (+4%).
-- rejected: cell_of packing (cy << 32) | cx, to replace the division by ncx in predict
-  with a shift and a mask: no measurable gain (2.04 vs 2.04 M/s, 3 pairs) and it would
-  change the meaning of cell_of in existing checkpoints.
-- rejected: 4-ary tournament tree (same (time, disk) order, bit-identical runs, 22 MB
-  instead of 32 MB at N = 10^6, one 64-byte line per level): slower both with the numpy
-  array's default 16-byte offset (N = 256: 2.10 vs 2.23 M/s; 10^6: 0.344 vs 0.385) and
-  with the array aligned to 64 bytes (1.91 vs 1.99; 0.365 vs 0.379). The binary tree's
-  levels have addresses known in advance (no dependent loads), so fewer levels buy little
-  and the 3 matches per level cost more than the one of the binary tree.
-- instruction counts: callgrind was not usable within the round: under valgrind numba's
-  host-CPU detection differs, so the cached kernels are recompiled (a 20000-collision run
-  took 11 minutes even with NUMBA_CPU_NAME pinned and pre-cached); no difference of two
-  runs could be taken. Still 5x between N = 256 and 10^6 (target 3x): the remaining cost at
-  10^6 is the cold state of each popped disk and its neighbours (stale pops: 0.40 per
-  collision at 10^6 vs 0.26 at 256), not the queue.
+Optimisation notes (CPU-time rates, N = 256 tight phi = 1.1 walls e = 0.5 unless said; old
+and new kernels run alternately, best of 2-4; every kept change leaves the final positions
+bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
+- round 2: box/grid passed to predict as scalars, one joint tree update for the colliding
+  pair (N = 10^6 +4%). Rejected: a 4-ary tree (slower at every N, aligned or not: the binary
+  tree's levels have addresses known in advance).
+- round 3, kept: array-of-structs records (DISK: one 64-byte line per disk; EVENT; NODE)
+  and a branch-free contact-time root, 2.0 -> 2.5 M/s (10^6: 0.40 -> 0.44); cell column and
+  row per disk, the stall span refreshed per e-fold, no integer division per logged step,
+  2.5 -> 2.6; cells as fixed rows [count, members] gathered branch-free into one candidate
+  list, 2.65 -> 2.97 (with linked lists every cell's loop exit was a mispredicted branch;
+  storing periodic image shifts per candidate ate the gain, so only the periodic seam ring
+  keeps per-cell loops; 10^6 -7%: the grid is bigger); unsigned candidate indices (no
+  negative-index fix-up per load), 2.92 -> 3.10 (10^6: 0.49 -> 0.51); software prefetch of
+  the popped disk, its partner's queue path and the candidates from N = 32768 on, 10^6 +7%
+  (-3% at N = 256, hence the threshold); branch-free cell-exit/wall times, 3.12 -> 3.27
+  (area fraction 0.39: 2.47 -> 2.62); predict compiled once rather than inlined five times:
+  compilation 27.6 -> 7.7 s, same speed.
+- round 3, rejected: skipping the partner just collided with in predict (10% fewer pair
+  tests, no measurable gain).
+- N = 10^6 stays ~6x slower per collision than N = 256, at the same dynamical state too
+  (same_state_comparison): its state (150 bytes per disk) lives in DRAM, whose latency here
+  is 150-185 ns per dependent load (pointer chase over 64-256 MB; 55 ns at 16 MB), and an
+  event is a chain of dependent loads (queue root -> disk -> partner -> cells ->
+  neighbours). 2.0 us per collision is about 11 such latencies.
 """
 
 from __future__ import annotations
@@ -142,6 +144,43 @@ def engine_throughput(n_values=DEFAULT_N, area_fractions=DEFAULT_AREA_FRACTIONS,
         for eta in area_fractions:
             rows.append(measure(n, eta, _per_disk(collisions_per_disk, n),
                                 warmup_per_disk=warmup_per_disk, queue=queue, e=e, seed=seed))
+    return rows
+
+
+def same_state_comparison(n_small: int = 256, n_large: int = 1_000_000,
+                          area_fraction: float = 0.72, collisions_per_disk: float = 2,
+                          warmup_per_disk: float = 0.5, small_runs: int = 400,
+                          e: float = 0.5) -> list[dict]:
+    """Cost per collision against N at the same dynamical state. The throughput rows time
+    N = 256 over thousands of collisions per disk (a cooled, clustered state) but N = 10^6
+    over 2 (the young lattice state: more stale predictions, other event mix), so their
+    ratio mixes the effect of N with that of the state. Here both sizes run the same
+    collisions per disk from the lattice start; the small box repeats from `small_runs`
+    seeds to time enough collisions. Rates are kernel-time rates summed over the runs."""
+    _warm_kernels("tree")
+    rows = []
+    for n, runs in ((n_small, small_runs), (n_large, 1)):
+        parts = [measure(n, area_fraction, collisions_per_disk, warmup_per_disk=warmup_per_disk,
+                         e=e, seed=seed) for seed in range(1, runs + 1)]
+        col = sum(r["collisions"] for r in parts)
+        kernel = sum(r["kernel_seconds"] for r in parts)
+        cpu = sum(r["cpu_seconds"] for r in parts)
+        rows.append({
+            "N": n, "area_fraction": parts[0]["area_fraction"], "phi": parts[0]["phi"],
+            "queue": "tree", "collisions": col, "repeats": runs,
+            "warmup_collisions": parts[0]["warmup_collisions"],
+            "kernel_seconds": kernel, "cpu_seconds": cpu,
+            "collisions_per_second": col / kernel,
+            "collisions_per_cpu_second": col / cpu if cpu > 0 else math.nan,
+            "stale_per_collision": sum(r["stale_per_collision"] * r["collisions"]
+                                       for r in parts) / col,
+            "events_per_collision": sum(r["events_per_collision"] * r["collisions"]
+                                        for r in parts) / col,
+        })
+    # Kernel time: at N = 256 a fresh run's set-up is comparable to its 640 collisions.
+    ratio = rows[0]["collisions_per_second"] / rows[1]["collisions_per_second"]
+    for row in rows:
+        row["slowdown_large_vs_small"] = ratio
     return rows
 
 

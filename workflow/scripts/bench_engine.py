@@ -19,11 +19,13 @@ rows = [dict(table="throughput", **r)
         for r in bench.engine_throughput(p.n_values, p.area_fractions)]
 rows += [dict(table="queue", **r) for r in bench.queue_comparison(p.queue_n, (0.72,),
                                                                  tuple(p.queues))]
+rows += [dict(table="same_state", **r) for r in bench.same_state_comparison()]
 rows.append(dict(table="brute_force", **bench.brute_force_throughput(
     brute_force, collisions=p.brute_force_collisions)))
 rows = [plain(r) for r in rows]
 bench.write_rows(rows, snakemake.output.table)
 for row in rows:
     print({k: row[k] for k in row if k in ("table", "N", "area_fraction", "queue",
-                                           "collisions_per_cpu_second", "speedup")})
+                                           "collisions_per_cpu_second", "speedup",
+                                           "slowdown_large_vs_small")})
 save(engine_figure(rows), snakemake.output.figure)

@@ -193,7 +193,8 @@ def pipeline_figure(rows):
 
 
 def engine_figure(rows):
-    """Collisions per CPU second (a) against N, one line per area fraction, (b) against area
+    """Collisions per CPU second (a) against N, one line per area fraction (and the two sizes
+    compared at the same dynamical state, with their ratio), (b) against area
     fraction, one line per N, (c) the event-queue designs on identical runs, with the
     brute-force engine's rate for scale. Rows as `edmd.bench` writes them (column `table`)."""
     plt = use_style()
@@ -207,6 +208,11 @@ def engine_figure(rows):
                      key=lambda r: r["N"])
         axes[0].loglog(_col(sel, "N"), _col(sel, key), "o-", ms=3, color=f"C{fi % 6}",
                        label=f"area fraction {frac:g}")
+    same = sorted((r for r in rows if r.get("table") == "same_state"), key=lambda r: r["N"])
+    if same:
+        axes[0].loglog(_col(same, "N"), _col(same, key), "s:", ms=4, mfc="none", color="k",
+                       label=f"same state ({float(same[0]['area_fraction']):.2g}): "
+                             f"{float(same[0]['slowdown_large_vs_small']):.1f}x")
     axes[0].set_xlabel("N (walls, tight lattice start)")
     axes[0].set_ylabel("disk-disk collisions / CPU s")
     axes[0].legend(fontsize=5.5)
