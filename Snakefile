@@ -4,9 +4,17 @@
 #   snakemake --cores 2 notebooks | paper | benchmarks
 # The rule graph is the table of contents: simulate -> analyse -> figures -> claims -> paper.
 
+import sys
+
 from snakemake.utils import min_version
 
 min_version("9.0")
+
+# jsonschema (config validation, and nbformat for script jobs) imports the optional IRI
+# checker rfc3987_syntax, which builds a grammar at import: 1.8 s of every snakemake run,
+# even one with nothing to do. No schema here checks IRIs; None makes that import fail,
+# which jsonschema expects and skips.
+sys.modules.setdefault("rfc3987_syntax", None)
 
 
 configfile: "config/config.yaml"

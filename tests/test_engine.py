@@ -196,3 +196,27 @@ def test_run_file_layout(tmp_path):
         snap_v = f["snapshots/velocities"][2] * math.exp(f["snapshots/log_velocity_unit"][2])
         assert math.log(0.5 * (snap_v ** 2).sum()) == pytest.approx(log_e[512], abs=1e-12)
     assert run.counters["disk_collisions"] == 1000
+
+
+def test_checkpoint_of_another_layout_is_not_restored(tmp_path):
+    """A checkpoint restores this run exactly, but one written by an engine with other
+    arrays (an older layout) is refused, never half-restored."""
+    from edmd.engine import Simulation
+
+    spec = RunSpec(**PAPER, collisions=2000, segment_collisions=1000)
+    pos, vel, w, h = geometry.initial_state(spec)
+    sim = Simulation(spec, pos, vel, w, h)
+    sim.start()
+    sim.run_to(2000, stop_at_boundary=True)
+    assert sim.step == 1000
+    sim.save_checkpoint(tmp_path / "now.npz")
+    restored = Simulation(spec, pos, vel, w, h)
+    assert restored.load_checkpoint(tmp_path / "now.npz")
+    sim.run_to(2000)
+    restored.run_to(2000)
+    np.testing.assert_array_equal(restored.positions_now(), sim.positions_now())
+    with np.load(tmp_path / "now.npz") as data:
+        old = {k: data[k] for k in data.files if k != "disks"}
+    old["pos"] = pos  # the per-quantity arrays of the previous engine
+    np.savez(tmp_path / "old.npz", **old)
+    assert not Simulation(spec, pos, vel, w, h).load_checkpoint(tmp_path / "old.npz")

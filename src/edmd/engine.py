@@ -187,15 +187,19 @@ class Simulation:
 
     def load_checkpoint(self, path) -> bool:
         """Restore a checkpoint of the same run description; False if it is of another run."""
+        arrays = {k: v for k, v in vars(self).items() if isinstance(v, np.ndarray)}
         with np.load(path) as data:
             if str(data["_spec"]) != self.spec.to_json():
                 return False
-            for key in data.files:
-                if not key.startswith("_"):
-                    current = getattr(self, key)
-                    if current.shape != data[key].shape:
-                        return False
-                    current[...] = data[key]
+            saved = {k: data[k] for k in data.files if not k.startswith("_")}
+            # A checkpoint of another engine version (other arrays or record layouts) is
+            # not this run's: start afresh rather than restore half a state.
+            if saved.keys() != arrays.keys() or any(
+                    saved[k].shape != v.shape or saved[k].dtype != v.dtype
+                    for k, v in arrays.items()):
+                return False
+            for k, v in arrays.items():
+                v[...] = saved[k]
             self.wall_time = float(data["_wall_time"])
         self.queue_ready = False
         return True
