@@ -132,6 +132,28 @@ TALLY_SIZE = 9
 
 # --------------------------------------------------------------------- prefetch
 @intrinsic
+def prefetch_row(typingctx, arr, row):
+    """prefetch for a 2-d array: start loading arr[row, 0]."""
+    if not isinstance(arr, types.Array) or arr.ndim != 2 or not isinstance(row, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        aryty = signature.args[0]
+        ary = context.make_array(aryty)(context, builder, args[0])
+        zero = context.get_constant(types.intp, 0)
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1], zero],
+                                       wraparound=False)
+        i8p = ir.IntType(8).as_pointer()
+        i32 = ir.IntType(32)
+        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
+        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
+        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
+        return context.get_dummy_value()
+
+    return types.void(arr, row), codegen
+
+
+@intrinsic
 def prefetch(typingctx, arr, idx):
     """Ask the CPU to start loading arr[idx] into cache (no effect on results). At large N
     each neighbour's record is a cache miss; issuing all of them before the first is used
@@ -152,6 +174,15 @@ def prefetch(typingctx, arr, idx):
         return context.get_dummy_value()
 
     return types.void(arr, idx), codegen
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def prefetch_block(cells, cx, cy, ncx, ncy):
+    """Prefetch the rows of the 3x3 block of cells around (cx, cy): each row's three
+    cells are contiguous, so its first and last cell cover it."""
+    for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
+        prefetch_row(cells, ky * ncx + max(cx - 1, 0))
+        prefetch_row(cells, ky * ncx + min(cx + 1, ncx - 1))
 
 
 # --------------------------------------------------------------------- collision rule
@@ -634,6 +665,7 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
             for _ in range(PREFETCH_LEVELS):
                 prefetch(q, node)
                 node >>= 1
+            prefetch_block(cells, d[i].cx, d[i].cy, ncx, ncy)  # every event predicts i
         kind = ev[i].kind
         if kind == COLLISION:
             j = ev[i].partner
@@ -678,6 +710,8 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
             d[j].x += d[j].vx * lag
             d[j].y += d[j].vy * lag
             d[j].t = t
+            if far:
+                prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)  # for predict(j) below
             dx = d[j].x - d[i].x
             dy = d[j].y - d[i].y
             if periodic == 1:
