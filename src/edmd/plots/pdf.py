@@ -34,7 +34,8 @@ def _panel(ax, paper, control, suffix, title):
     ax.set_xlabel(r"$\tilde v_x / \sigma$")
     ax.set_ylabel(r"PDF of $\tilde v_x$")
     ax.set_title(title)
-    ax.legend(loc="upper center", ncol=2, fontsize=6, columnspacing=0.8, handlelength=1.4)
+    ax.legend(loc="upper center", ncol=2, fontsize=5.5, columnspacing=0.6, handlelength=1.2,
+              borderaxespad=0.3)
 
 
 def pdf_figure(rows):
