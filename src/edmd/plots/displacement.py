@@ -44,8 +44,9 @@ def displacement_figure(rows):
     for k, row in enumerate(rows):
         for j, role in enumerate(("paper", "control")):
             d = row[role]
+            # One short line each: a line wider than the axes would run over the panel label.
             title = (f"{describe(d['info'])}\nseed {int(d['seed'])}, $n$ = {int(d['n_start'])}"
-                     f"-{int(d['n_end'])};  eddy number $R$ = "
+                     f"-{int(d['n_end'])}\neddy number $R$ = "
                      + (f"{float(d['vortex_mean']):.0f} $\\pm$ {float(d['vortex_err']):.0f}"
                         if "vortex_mean" in d else "n/a")
                      + (f" (null {float(d['vortex_null_mean']):.1f})"
