@@ -220,3 +220,23 @@ def test_checkpoint_of_another_layout_is_not_restored(tmp_path):
     old["pos"] = pos  # the per-quantity arrays of the previous engine
     np.savez(tmp_path / "old.npz", **old)
     assert not Simulation(spec, pos, vel, w, h).load_checkpoint(tmp_path / "old.npz")
+
+
+def test_cell_capacity_holds_the_densest_cells():
+    """Cells narrower than 2.8a hold at most 4 centres (pigeonhole) and get 4 slots; four
+    disks in the corners of one such cell fit and collide normally."""
+    from edmd import kernels as K
+    from edmd.engine import Simulation
+
+    assert K.cell_capacity(2.07, 2.03) == 4 and K.cell_capacity(2.9, 2.1) == K.MAX_CELL_CAP
+    spec = RunSpec(geometry="random", n_disks=4, area_fraction=0.05, collisions=200,
+                   count_walls=True)
+    # Box 20 x 20: 9 x 9 cells 2.22 wide; four centres 2.05 apart in the corners of the
+    # cell [6.67, 8.89)^2.
+    pos = np.array([[6.7, 6.7], [8.75, 6.7], [6.7, 8.75], [8.75, 8.75]])
+    vel = np.array([[1.0, 0.3], [-0.2, 1.0], [0.5, -1.0], [-1.0, -0.4]])
+    sim = Simulation(spec, pos, vel, 20.0, 20.0)
+    sim.start()
+    assert sim.cells.shape[1] - 1 == 4 and sim.cells[:, 0].max() == 4
+    sim.run_to(200)
+    assert sim.counters()["disk_collisions"] > 0
