@@ -51,7 +51,7 @@ CELL_FULL = 5  # more disk centres in one cell than it can hold: the disks overl
 # for cell_capacity(...) members. A prediction copies the 3x3 block's rows whole into the
 # scratch list `near` and advances by each count, so no branch depends on how many disks a
 # cell holds (with linked lists every cell's loop exit was a coin flip the CPU
-# mispredicted: 12% of the time at N = 256).
+# mispredicted; gathering made N = 256 12% faster).
 MAX_CELL_CAP = 7
 NEAR_SIZE = 9 * MAX_CELL_CAP  # the ninth row copy may write a whole row past the last member
 
@@ -64,9 +64,10 @@ def cell_capacity(cw, ch):
     below 4a, holds at most (w + 2a)(h + 2a) / (pi a^2) < 8 disks."""
     return 4 if max(cw, ch) < 2.8 else MAX_CELL_CAP
 
+
 # Memory layout: array-of-structs records, one cache line per disk. Predicting a disk reads
-# every neighbour's position, velocity, local time and cell-list link: with one array per
-# quantity that was four cache lines per neighbour (the cost at large N), here it is one.
+# every neighbour's position, velocity and local time: with one array per quantity that
+# was three or four cache lines per neighbour (the cost at large N), here it is one.
 # Numba compiles record fields to constant offsets, so indexing needs no stride arithmetic.
 DISK = np.dtype([
     ("x", np.float64), ("y", np.float64),  # position at the disk's local time t
@@ -132,40 +133,18 @@ TALLY_SIZE = 9
 
 # --------------------------------------------------------------------- prefetch
 @intrinsic
-def prefetch_row(typingctx, arr, row):
-    """prefetch for a 2-d array: start loading arr[row, 0]."""
-    if not isinstance(arr, types.Array) or arr.ndim != 2 or not isinstance(row, types.Integer):
-        return None
-
-    def codegen(context, builder, signature, args):
-        aryty = signature.args[0]
-        ary = context.make_array(aryty)(context, builder, args[0])
-        zero = context.get_constant(types.intp, 0)
-        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1], zero],
-                                       wraparound=False)
-        i8p = ir.IntType(8).as_pointer()
-        i32 = ir.IntType(32)
-        fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
-        fn = cgutils.get_or_insert_function(builder.module, fnty, "llvm.prefetch.p0")
-        builder.call(fn, [builder.bitcast(ptr, i8p), i32(0), i32(3), i32(1)])
-        return context.get_dummy_value()
-
-    return types.void(arr, row), codegen
-
-
-@intrinsic
 def prefetch(typingctx, arr, idx):
-    """Ask the CPU to start loading arr[idx] into cache (no effect on results). At large N
-    each neighbour's record is a cache miss; issuing all of them before the first is used
-    overlaps their latencies instead of paying them one after another."""
-    if not isinstance(arr, types.Array) or not isinstance(idx, types.Integer):
+    """Ask the CPU to start loading arr[idx] (a 2-d array: arr[idx, 0]) into cache; no
+    effect on results. At large N each neighbour's record is a cache miss; issuing all of
+    them before the first is used overlaps their latencies instead of paying them in turn."""
+    if not isinstance(arr, types.Array) or arr.ndim > 2 or not isinstance(idx, types.Integer):
         return None
 
     def codegen(context, builder, signature, args):
         aryty = signature.args[0]
         ary = context.make_array(aryty)(context, builder, args[0])
-        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, [args[1]],
-                                       wraparound=False)
+        index = [args[1]] + [context.get_constant(types.intp, 0)] * (aryty.ndim - 1)
+        ptr = cgutils.get_item_pointer(context, builder, aryty, ary, index, wraparound=False)
         i8p = ir.IntType(8).as_pointer()
         i32 = ir.IntType(32)
         fnty = ir.FunctionType(ir.VoidType(), [i8p, i32, i32, i32])
@@ -181,8 +160,8 @@ def prefetch_block(cells, cx, cy, ncx, ncy):
     """Prefetch the rows of the 3x3 block of cells around (cx, cy): each row's three
     cells are contiguous, so its first and last cell cover it."""
     for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
-        prefetch_row(cells, ky * ncx + max(cx - 1, 0))
-        prefetch_row(cells, ky * ncx + min(cx + 1, ncx - 1))
+        prefetch(cells, ky * ncx + max(cx - 1, 0))
+        prefetch(cells, ky * ncx + min(cx + 1, ncx - 1))
 
 
 # --------------------------------------------------------------------- collision rule
