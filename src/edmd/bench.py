@@ -29,11 +29,12 @@ bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
   compilation 27.6 -> 7.7 s, same speed.
 - round 3, rejected: skipping the partner just collided with in predict (10% fewer pair
   tests, no measurable gain).
-- N = 10^6 stays ~6x slower per collision than N = 256, at the same dynamical state too
+- N = 10^6 stays 5.4-5.6x slower per collision than N = 256, at the same dynamical state too
   (same_state_comparison): its state (150 bytes per disk) lives in DRAM, whose latency here
   is 150-185 ns per dependent load (pointer chase over 64-256 MB; 55 ns at 16 MB), and an
   event is a chain of dependent loads (queue root -> disk -> partner -> cells ->
-  neighbours). 2.0 us per collision is about 11 such latencies.
+  neighbours). 1.7 us per collision is about 10 such latencies; prefetching (above) overlaps
+  some of them.
 """
 
 from __future__ import annotations
