@@ -250,28 +250,25 @@ def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, ki
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def periodic_image(k, nc, size):
+    """Cell index k (one beyond the grid at most) wrapped into 0..nc-1, and the shift by a
+    box length that puts that cell's disks beside cell k."""
+    if k < 0:
+        return k + nc, -size
+    if k >= nc:
+        return k - nc, size
+    return k, 0.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx, ncy,
                         best, kind, partner):
     """The same for a disk in the outermost ring of cells of a periodic box: neighbour
     cells across the seam are periodic images, shifted by a box length."""
     for ddy in range(-1, 2):
-        ky = cy + ddy
-        shift_y = 0.0
-        if ky < 0:
-            ky += ncy
-            shift_y = -height
-        elif ky >= ncy:
-            ky -= ncy
-            shift_y = height
+        ky, shift_y = periodic_image(cy + ddy, ncy, height)
         for ddx in range(-1, 2):
-            kx = cx + ddx
-            shift_x = 0.0
-            if kx < 0:
-                kx += ncx
-                shift_x = -width
-            elif kx >= ncx:
-                kx -= ncx
-                shift_x = width
+            kx, shift_x = periodic_image(cx + ddx, ncx, width)
             row = ky * ncx + kx
             for s in range(1, cells[row, 0] + 1):
                 j = cells[row, s]
