@@ -43,15 +43,8 @@ def scaled_velocities(velocities, log_velocity_unit, n_col, eps: float):
     current unit; log_velocity_unit and n_col: [S] (one per time). The exponent is summed
     before exponentiating, so a physical velocity that would underflow never appears.
     """
-    v = np.asarray(velocities, dtype=float)
-    log_unit = np.asarray(log_velocity_unit, dtype=float)
     n = np.asarray(n_col, dtype=float)
-    if log_unit.shape != (v.shape[0],) or n.shape != (v.shape[0],):
-        raise ValueError(
-            f"log_velocity_unit {log_unit.shape} and n_col {n.shape} must be ({v.shape[0]},)"
-        )
-    factor = np.exp(log_unit + 0.5 * eps * n)
-    return v * factor.reshape((-1,) + (1,) * (v.ndim - 1))
+    return _rescaled(velocities, log_velocity_unit, 0.5 * eps * n, "n_col", n.shape)
 
 
 def energy_normalised_velocities(velocities, log_velocity_unit, log_E, n_disks: int):
@@ -63,12 +56,19 @@ def energy_normalised_velocities(velocities, log_velocity_unit, log_E, n_disks: 
     velocities [M, ...] stored in the engine unit (time on axis 0); log_velocity_unit [M];
     log_E [M] = log E at the same times (the run's /energy/log_E interpolated to them).
     """
+    log_E = np.asarray(log_E, dtype=float)
+    return _rescaled(velocities, log_velocity_unit, -0.5 * (log_E - np.log(n_disks)), "log_E",
+                     log_E.shape)
+
+
+def _rescaled(velocities, log_velocity_unit, log_factor, name, shape):
+    """velocities [M, ...] times exp(log_velocity_unit + log_factor), one factor per time
+    (axis 0); the exponent is summed before exponentiating, so nothing underflows."""
     v = np.asarray(velocities, dtype=float)
     log_unit = np.asarray(log_velocity_unit, dtype=float)
-    log_E = np.asarray(log_E, dtype=float)
-    if log_unit.shape != (v.shape[0],) or log_E.shape != (v.shape[0],):
+    if log_unit.shape != (v.shape[0],) or shape != (v.shape[0],):
         raise ValueError(
-            f"log_velocity_unit {log_unit.shape} and log_E {log_E.shape} must be ({v.shape[0]},)"
+            f"log_velocity_unit {log_unit.shape} and {name} {shape} must be ({v.shape[0]},)"
         )
-    factor = np.exp(log_unit - 0.5 * (log_E - np.log(n_disks)))
+    factor = np.exp(log_unit + log_factor)
     return v * factor.reshape((-1,) + (1,) * (v.ndim - 1))
