@@ -17,6 +17,20 @@ from . import kernels as K
 from .model import RunSpec, SpecError
 
 
+CACHE_LINE = 64
+
+
+def zeros_aligned(shape, dtype, align: int = 2 * CACHE_LINE) -> np.ndarray:
+    """np.zeros whose data start on an `align`-byte boundary. numpy's large arrays start
+    16 bytes past a page boundary, so every 64-byte DISK record would straddle two cache
+    lines and cost two memory loads instead of one."""
+    dtype = np.dtype(dtype)
+    count = int(np.prod(shape))
+    raw = np.zeros(count * dtype.itemsize + align, np.uint8)
+    start = -raw.ctypes.data % align
+    return raw[start:start + count * dtype.itemsize].view(dtype).reshape(shape)
+
+
 class SimulationError(RuntimeError):
     """The dynamics cannot go on (jammed, collapsing, or nothing ever happens)."""
 
@@ -43,17 +57,18 @@ class Simulation:
         self.queue = queue  # event-queue design (kernels.py); both give identical runs
         self.grid = np.array([ncx, ncy, int(periodic), int(spec.count_walls),
                               K.QUEUES[queue]], np.int64)
-        self.disks = np.zeros(n, K.DISK)  # one record (cache line) per disk
+        self.disks = zeros_aligned(n, K.DISK)  # one record (cache line) per disk
         self.disks["x"], self.disks["y"] = np.asarray(positions, np.float64).T
         self.disks["vx"], self.disks["vy"] = np.asarray(velocities, np.float64).T
         self.disks["tlast"] = -np.inf  # never collided
         self.image = np.zeros((n, 2), np.int64)
         cap = K.cell_capacity(width / ncx, height / ncy)
-        self.cells = np.zeros((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
+        self.cells = zeros_aligned((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
         self.near = np.zeros(K.NEAR_SIZE, np.uint32)  # scratch: a prediction's candidates
-        self.events = np.zeros(n, K.EVENT)
+        self.events = zeros_aligned(n, K.EVENT)
+        self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
-        self.tree = np.zeros(K.queue_rows(n), K.NODE)  # (time, disk) rows of the queue
+        self.tree = zeros_aligned(K.queue_rows(n), K.NODE)  # (time, disk) rows of the queue
         self.qslot = np.zeros(n, np.int64)  # heap row of each disk (heap queue only)
         self.clock = np.zeros(K.CLOCK_SIZE)
         self.tally = np.zeros(K.TALLY_SIZE, np.int64)
@@ -110,7 +125,7 @@ class Simulation:
         self.queue_ready = False
 
     def _rebuild_queue(self):
-        K.predict_all(self.disks, self.events, self.cells, self.near, self.box, self.grid,
+        K.predict_all(self.disks, self.events, self.event_times, self.cells, self.near, self.box, self.grid,
                       self.tree, self.qslot, self.leaf_base, 0.0)
 
     @property
@@ -132,7 +147,7 @@ class Simulation:
                 self.queue_ready = True
             t0 = time.perf_counter()
             status = K.run_segment(
-                min(n_stop, self.segment_end), self.disks, self.events, self.image,
+                min(n_stop, self.segment_end), self.disks, self.events, self.event_times, self.image,
                 self.cells, self.near, self.tree, self.qslot, self.leaf_base,
                 self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
                 self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,

@@ -81,8 +81,10 @@ DISK = np.dtype([
     ("cx", np.int32), ("cy", np.int32),  # cell column and row (no division to find them)
 ])
 # Each disk's one predicted event: what the popped disk reads first.
-EVENT = np.dtype([("time", np.float64), ("kind", np.int64), ("partner", np.int64),
-                  ("pcount", np.int64)])  # the partner's count when predicted
+# Its time is in the separate array `etime`, read by the queue (see GROUP).
+EVENT = np.dtype([("kind", np.int32), ("partner", np.int32),
+                  ("pcount", np.int32),  # the partner's count when predicted
+                  ("spare", np.int32)])
 # A row of the event queue: (time, disk), ordered by time with ties to the lower disk.
 NODE = np.dtype([("time", np.float64), ("disk", np.int64)])
 
@@ -300,7 +302,7 @@ def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
 # Not inlined: run_segment calls it from five places, and inlining it into each made the
 # kernels take 28 s instead of 8 s to compile, for no measurable speed.
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict(i, t, d, ev, cells, near,
+def predict(i, t, d, ev, etime, cells, near,
             width, height, cw, ch, ncx, ncy, periodic):
     """Find disk i's earliest event after time t (disk i must be at time t).
 
@@ -328,28 +330,58 @@ def predict(i, t, d, ev, cells, near,
         best, kind, partner = nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy,
                                                ncx, ncy, best, kind, partner)
 
-    ev[i].time = t + best
+    etime[i] = t + best
     ev[i].kind = kind
     ev[i].partner = partner
     ev[i].pcount = d[partner].count if kind == COLLISION else 0
 
 
 # --------------------------------------------------------------------- event queue
-# Both designs keep (event time, disk) rows in one NODE array `q`, ordered by time with
-# ties to the lower disk, so the earliest event is always row 1 and both designs pop the
-# same sequence.
+# Disk i's event time is etime[i]. Both designs keep (event time, disk) rows in one NODE
+# array `q`, ordered by time with ties to the lower disk, so the earliest event is always
+# row 1 and both designs pop the same sequence.
+#
+# The tournament tree's leaves are groups of GROUP consecutive disks, whose etime entries
+# fill one cache line: a leaf holds its group's earliest (time, disk), found by a
+# branch-free scan of the line. Against one leaf per disk this takes three levels off
+# every update's path (each a cache miss at large N) and makes the tree 8 times smaller.
+GROUP = 8
+GROUP_SHIFT = 3
+
+
+def event_time_rows(n):
+    """Length of etime: n rounded up to whole groups (the padding stays at inf)."""
+    return -(-n // GROUP) * GROUP
+
+
 def queue_rows(n):
-    """Rows of `q`: a tournament tree over leaf_base >= n leaves (a heap uses rows 1..n)."""
-    return 2 * leaf_base_for(n)
+    """Rows of `q`: a tournament tree over leaf_base >= n / GROUP leaves, or a heap in
+    rows 1..n."""
+    return max(2 * leaf_base_for(n), n + 1)
 
 
 def leaf_base_for(n):
-    return 1 << max(1, (n - 1).bit_length())
+    groups = -(-n // GROUP)
+    return 1 << max(1, (groups - 1).bit_length())
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def earlier(ta, ia, tb, ib):
     return (ta < tb) | ((ta == tb) & (ia < ib))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def group_winner(etime, g):
+    """Earliest (time, disk) of group g; ties go to the lower disk (strict <)."""
+    base = g << GROUP_SHIFT
+    t = etime[base]
+    w = base
+    for k in range(1, GROUP):
+        tk = etime[base + k]
+        better = tk < t
+        t = tk if better else t
+        w = base + k if better else w
+    return t, w
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -368,11 +400,12 @@ def tree_match(q, node, t, w):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def tree_update(q, leaf_base, i, t):
-    """Tournament tree: disk i's leaf is row leaf_base + i, each node holds the winner of
-    its two children. Replay the matches from i's leaf to the root."""
-    node = leaf_base + i
-    w = i
+def tree_update(q, leaf_base, etime, i):
+    """Disk i's event time changed: replay its group's leaf, then the matches from that
+    leaf to the root."""
+    g = i >> GROUP_SHIFT
+    t, w = group_winner(etime, g)
+    node = leaf_base + g
     q[node].time = t
     q[node].disk = w
     while node > 1:
@@ -380,14 +413,19 @@ def tree_update(q, leaf_base, i, t):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def tree_update_pair(q, leaf_base, i, ti, j, tj):
+def tree_update_pair(q, leaf_base, etime, i, j):
     """Both colliding disks' new events: replay the two paths up to where they meet, then
     the common path once. Leaves the tree exactly as two tree_update calls would (every
     node holds the earliest (time, disk) of its subtree), with fewer matches."""
-    a = leaf_base + i
-    b = leaf_base + j
-    wa = i
-    wb = j
+    gi = i >> GROUP_SHIFT
+    gj = j >> GROUP_SHIFT
+    if gi == gj:
+        tree_update(q, leaf_base, etime, i)
+        return
+    ti, wa = group_winner(etime, gi)
+    tj, wb = group_winner(etime, gj)
+    a = leaf_base + gi
+    b = leaf_base + gj
     q[a].time = ti
     q[a].disk = wa
     q[b].time = tj
@@ -432,20 +470,23 @@ def heap_update(q, qslot, i, t):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def queue_update(q, qslot, leaf_base, queue, i, t):
-    """Disk i's next event is now at time t."""
+def queue_update(q, qslot, leaf_base, queue, etime, i):
+    """Disk i's next event is now at time etime[i]."""
     if queue == TREE:
-        tree_update(q, leaf_base, i, t)
+        tree_update(q, leaf_base, etime, i)
     else:
-        heap_update(q, qslot, i, t)
+        heap_update(q, qslot, i, etime[i])
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def queue_build(q, qslot, leaf_base, queue, ev, n):
+def queue_build(q, qslot, leaf_base, queue, etime, n):
+    etime[n:] = np.inf  # padding of the last group never wins
     if queue == TREE:
-        for k in range(leaf_base):
-            q[leaf_base + k].time = ev[k].time if k < n else np.inf  # padding never wins
-            q[leaf_base + k].disk = k
+        groups = etime.shape[0] >> GROUP_SHIFT
+        for g in range(leaf_base):
+            t, w = group_winner(etime, g) if g < groups else (np.inf, g << GROUP_SHIFT)
+            q[leaf_base + g].time = t
+            q[leaf_base + g].disk = w
         for node in range(leaf_base - 1, 0, -1):
             a = 2 * node
             c = a + 1 if earlier(q[a + 1].time, q[a + 1].disk, q[a].time, q[a].disk) else a
@@ -454,7 +495,7 @@ def queue_build(q, qslot, leaf_base, queue, ev, n):
     else:
         q[0].time = -np.inf  # unused
         for k in range(n):
-            heap_place(q, qslot, k + 1, ev[k].time, k)
+            heap_place(q, qslot, k + 1, etime[k], k)
         for s in range(n // 2, 0, -1):  # Floyd's heapify: sift each parent down
             heap_update(q, qslot, q[s].disk, q[s].time)
 
@@ -539,12 +580,12 @@ def renormalise(d, clock, target_energy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict_all(d, ev, cells, near, box, grid, q, qslot, leaf_base, t):
+def predict_all(d, ev, etime, cells, near, box, grid, q, qslot, leaf_base, t):
     n = d.shape[0]
     for i in range(n):
-        predict(i, t, d, ev, cells, near, box[0], box[1], box[2], box[3],
+        predict(i, t, d, ev, etime, cells, near, box[0], box[1], box[2], box[3],
                 grid[0], grid[1], grid[2])
-    queue_build(q, qslot, leaf_base, grid[4], ev, n)
+    queue_build(q, qslot, leaf_base, grid[4], etime, n)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -600,7 +641,7 @@ def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
+def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
                 box, grid, clock, tally, obs, log_e, snap_pos, snap_vel, snap_unit,
                 snap_log_e, trace_disks, trace_vel, trace_unit, pairs):
     """Process events until tally[T_STEP] == n_stop, or an early stop (see status codes).
@@ -637,7 +678,8 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
             # Start the cache misses this event will take, all at once: the disk, and the
             # lower levels of its queue path (the upper ones stay cached).
             prefetch(d, i)
-            node = leaf_base + i
+            prefetch(etime, i)
+            node = leaf_base + (i >> GROUP_SHIFT)
             for _ in range(PREFETCH_LEVELS):
                 prefetch(q, node)
                 node >>= 1
@@ -646,7 +688,8 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
         if kind == COLLISION:
             j = ev[i].partner
             if far:
-                node = leaf_base + j
+                prefetch(etime, j)
+                node = leaf_base + (j >> GROUP_SHIFT)
                 for _ in range(PREFETCH_LEVELS):
                     prefetch(q, node)
                     node >>= 1
@@ -657,9 +700,9 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
                 d[i].x += d[i].vx * lag
                 d[i].y += d[i].vy * lag
                 d[i].t = t_event
-                predict(i, t_event, d, ev, cells, near, width, height, cw, ch,
+                predict(i, t_event, d, ev, etime, cells, near, width, height, cw, ch,
                         ncx, ncy, periodic)
-                queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
+                queue_update(q, qslot, leaf_base, queue, etime, i)
                 continue
         if t_event - stall_from <= stall_span:
             stall_events += 1
@@ -725,15 +768,15 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
             tally[T_DISK] += 1
             tally[T_STEP] += 1
             stepped = True
-            predict(i, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(i, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            predict(j, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(j, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             if queue == TREE:
-                tree_update_pair(q, leaf_base, i, ev[i].time, j, ev[j].time)
+                tree_update_pair(q, leaf_base, etime, i, j)
             else:
-                heap_update(q, qslot, i, ev[i].time)
-                heap_update(q, qslot, j, ev[j].time)
+                heap_update(q, qslot, i, etime[i])
+                heap_update(q, qslot, j, etime[j])
         elif kind == WALL:
             side = ev[i].partner
             if side <= RIGHT:
@@ -748,9 +791,9 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
             if count_walls == 1:
                 tally[T_STEP] += 1
                 stepped = True
-            predict(i, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(i, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
+            queue_update(q, qslot, leaf_base, queue, etime, i)
         else:
             side = ev[i].partner
             cx = np.int64(d[i].cx)
@@ -785,9 +828,9 @@ def run_segment(n_stop, d, ev, image, cells, near, q, qslot, leaf_base,
                 clock[C_TIME] = t
                 return CELL_FULL
             tally[T_CELL] += 1
-            predict(i, t, d, ev, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(i, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            queue_update(q, qslot, leaf_base, queue, i, ev[i].time)
+            queue_update(q, qslot, leaf_base, queue, etime, i)
 
         if stepped:
             idle_events = max(0, idle_events - IDLE_LEAK)
