@@ -46,5 +46,5 @@ def test_disk_records_start_on_cache_lines():
     spec = RunSpec(geometry="random", n_disks=5000, area_fraction=0.3, collisions=10)
     sim = Simulation(spec, *geometry.initial_state(spec))
     assert K.DISK.itemsize == 64
-    for name in ("disks", "events", "event_times", "cells", "tree"):
+    for name in ("disks", "event_times", "cells", "tree"):
         assert getattr(sim, name).ctypes.data % 64 == 0, name

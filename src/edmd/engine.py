@@ -60,12 +60,12 @@ class Simulation:
         self.disks = zeros_aligned(n, K.DISK)  # one record (cache line) per disk
         self.disks["x"], self.disks["y"] = np.asarray(positions, np.float64).T
         self.disks["vx"], self.disks["vy"] = np.asarray(velocities, np.float64).T
-        self.disks["tlast"] = -np.inf  # never collided
+        # Time of each disk's last disk-disk collision (TC model only); -inf: never.
+        self.last_collision = np.full(n, -np.inf)
         self.image = np.zeros((n, 2), np.int64)
         cap = K.cell_capacity(width / ncx, height / ncy)
         self.cells = zeros_aligned((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
         self.near = np.zeros(K.NEAR_SIZE, np.uint32)  # scratch: a prediction's candidates
-        self.events = zeros_aligned(n, K.EVENT)
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
         self.tree = zeros_aligned(K.queue_rows(n), K.NODE)  # (time, disk) rows of the queue
@@ -116,16 +116,16 @@ class Simulation:
             raise SimulationError(f"disk {full} does not fit into its cell: more than "
                                   f"{self.cells.shape[1] - 1} disk centres in one cell means "
                                   "the disks overlap")
-        K.renormalise(self.disks, self.clock, self.target_energy)
+        K.renormalise(self.disks, self.last_collision, self.clock, self.target_energy)
         self._observe_now()
 
     def renormalise(self):
-        K.renormalise(self.disks, self.clock, self.target_energy)
+        K.renormalise(self.disks, self.last_collision, self.clock, self.target_energy)
         self.tally[K.T_RENORM] += 1
         self.queue_ready = False
 
     def _rebuild_queue(self):
-        K.predict_all(self.disks, self.events, self.event_times, self.cells, self.near, self.box, self.grid,
+        K.predict_all(self.disks, self.event_times, self.cells, self.near, self.box, self.grid,
                       self.tree, self.qslot, self.leaf_base, 0.0)
 
     @property
@@ -147,7 +147,7 @@ class Simulation:
                 self.queue_ready = True
             t0 = time.perf_counter()
             status = K.run_segment(
-                min(n_stop, self.segment_end), self.disks, self.events, self.event_times, self.image,
+                min(n_stop, self.segment_end), self.disks, self.event_times, self.last_collision, self.image,
                 self.cells, self.near, self.tree, self.qslot, self.leaf_base,
                 self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
                 self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,

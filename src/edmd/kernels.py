@@ -6,7 +6,7 @@ file would silently run the stale machine code.
 
 The algorithm (one predicted event per disk, as in Rapaport's and Smallenburg's codes):
 - each disk i holds its earliest predicted event (collision with j, wall hit, or crossing
-  into a neighbouring cell) in its row of the EVENT array;
+  into a neighbouring cell) in its DISK record, the event's time in `etime`;
 - the event queue gives the earliest event in O(1) and is updated in O(log N) when a
   disk's event changes: a tournament tree (default) or a binary heap, both ordered by
   (time, disk index), so both pop exactly the same sequence of events;
@@ -73,18 +73,17 @@ DISK = np.dtype([
     ("x", np.float64), ("y", np.float64),  # position at the disk's local time t
     ("vx", np.float64), ("vy", np.float64),
     ("t", np.float64),  # local time (disks are moved lazily)
-    ("tlast", np.float64),  # time of the last disk-disk collision (TC model)
     # Velocity changes so far: a partner's prediction is stale if this changed. int32 wraps
     # after 2^32 changes, which only matters if exactly 2^32 happen between two looks.
     ("count", np.int32),
-    ("slot", np.int32),  # column of the disk in its cell's row of `cells`
+    # The disk's one predicted event (its time is etime[i], where the queue reads it):
+    # kind, and the partner disk (COLLISION) or the side (WALL, CELL).
+    ("partner", np.int32),
+    ("pcount", np.int32),  # the partner's count when predicted
     ("cx", np.int32), ("cy", np.int32),  # cell column and row (no division to find them)
+    ("slot", np.int16),  # column of the disk in its cell's row of `cells`
+    ("kind", np.int16),
 ])
-# Each disk's one predicted event: what the popped disk reads first.
-# Its time is in the separate array `etime`, read by the queue (see GROUP).
-EVENT = np.dtype([("kind", np.int32), ("partner", np.int32),
-                  ("pcount", np.int32),  # the partner's count when predicted
-                  ("spare", np.int32)])
 # A row of the event queue: (time, disk), ordered by time with ties to the lower disk.
 NODE = np.dtype([("time", np.float64), ("disk", np.int64)])
 
@@ -302,7 +301,7 @@ def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
 # Not inlined: run_segment calls it from five places, and inlining it into each made the
 # kernels take 28 s instead of 8 s to compile, for no measurable speed.
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict(i, t, d, ev, etime, cells, near,
+def predict(i, t, d, etime, cells, near,
             width, height, cw, ch, ncx, ncy, periodic):
     """Find disk i's earliest event after time t (disk i must be at time t).
 
@@ -331,9 +330,9 @@ def predict(i, t, d, ev, etime, cells, near,
                                                ncx, ncy, best, kind, partner)
 
     etime[i] = t + best
-    ev[i].kind = kind
-    ev[i].partner = partner
-    ev[i].pcount = d[partner].count if kind == COLLISION else 0
+    d[i].kind = kind
+    d[i].partner = partner
+    d[i].pcount = d[partner].count if kind == COLLISION else 0
 
 
 # --------------------------------------------------------------------- event queue
@@ -542,7 +541,7 @@ def grid_build(d, box, grid, cells):
 
 # --------------------------------------------------------------------- renormalisation
 @njit(cache=True, error_model="numpy", _nrt=False)
-def renormalise(d, clock, target_energy):
+def renormalise(d, tlast, clock, target_energy):
     """Bring every disk to now, restart the clock at 0 and rescale velocities.
 
     The scale factor is a power of two, so rescaling is exact and the event sequence is
@@ -565,7 +564,7 @@ def renormalise(d, clock, target_energy):
         d[i].vx *= scale
         d[i].vy *= scale
     for i in range(d.shape[0]):
-        d[i].tlast = (d[i].tlast - t) / scale  # -inf (never collided) stays -inf
+        tlast[i] = (tlast[i] - t) / scale  # -inf (never collided) stays -inf
     clock[C_ELAPSED] = (clock[C_ELAPSED] + t) / scale
     clock[C_VIRIAL] *= scale
     for k in range(4):
@@ -580,10 +579,10 @@ def renormalise(d, clock, target_energy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict_all(d, ev, etime, cells, near, box, grid, q, qslot, leaf_base, t):
+def predict_all(d, etime, cells, near, box, grid, q, qslot, leaf_base, t):
     n = d.shape[0]
     for i in range(n):
-        predict(i, t, d, ev, etime, cells, near, box[0], box[1], box[2], box[3],
+        predict(i, t, d, etime, cells, near, box[0], box[1], box[2], box[3],
                 grid[0], grid[1], grid[2])
     queue_build(q, qslot, leaf_base, grid[4], etime, n)
 
@@ -641,7 +640,7 @@ def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
+def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base,
                 box, grid, clock, tally, obs, log_e, snap_pos, snap_vel, snap_unit,
                 snap_log_e, trace_disks, trace_vel, trace_unit, pairs):
     """Process events until tally[T_STEP] == n_stop, or an early stop (see status codes).
@@ -684,23 +683,23 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
                 prefetch(q, node)
                 node >>= 1
             prefetch_block(cells, d[i].cx, d[i].cy, ncx, ncy)  # every event predicts i
-        kind = ev[i].kind
+        kind = d[i].kind
         if kind == COLLISION:
-            j = ev[i].partner
+            j = d[i].partner
             if far:
                 prefetch(etime, j)
                 node = leaf_base + (j >> GROUP_SHIFT)
                 for _ in range(PREFETCH_LEVELS):
                     prefetch(q, node)
                     node >>= 1
-            if d[j].count != ev[i].pcount:
+            if d[j].count != d[i].pcount:
                 # Stale: the partner changed course. Re-predict i from that moment.
                 tally[T_STALE] += 1
                 lag = t_event - d[i].t
                 d[i].x += d[i].vx * lag
                 d[i].y += d[i].vy * lag
                 d[i].t = t_event
-                predict(i, t_event, d, ev, etime, cells, near, width, height, cw, ch,
+                predict(i, t_event, d, etime, cells, near, width, height, cw, ch,
                         ncx, ncy, periodic)
                 queue_update(q, qslot, leaf_base, queue, etime, i)
                 continue
@@ -723,7 +722,7 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
         d[i].t = t
         stepped = False
         if kind == COLLISION:
-            j = ev[i].partner
+            j = d[i].partner
             tally[T_LAST_J] = j
             lag = t - d[j].t
             d[j].x += d[j].vx * lag
@@ -749,10 +748,10 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
                 # collides elastically in the normal direction, which stops inelastic
                 # collapse. tc is in units of a / v_rms of the current state.
                 tc_now = tc * math.sqrt(n / (2.0 * clock[C_ENERGY]))
-                if t - d[i].tlast < tc_now or t - d[j].tlast < tc_now:
+                if t - tlast[i] < tc_now or t - tlast[j] < tc_now:
                     r_now = 1.0
-            d[i].tlast = t
-            d[j].tlast = t
+                tlast[i] = t
+                tlast[j] = t
             loss, gn = collide(d, i, j, dx / dist, dy / dist, e, r_now)
             d[i].count += 1
             d[j].count += 1
@@ -768,9 +767,9 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
             tally[T_DISK] += 1
             tally[T_STEP] += 1
             stepped = True
-            predict(i, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            predict(j, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(j, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             if queue == TREE:
                 tree_update_pair(q, leaf_base, etime, i, j)
@@ -778,7 +777,7 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
                 heap_update(q, qslot, i, etime[i])
                 heap_update(q, qslot, j, etime[j])
         elif kind == WALL:
-            side = ev[i].partner
+            side = d[i].partner
             if side <= RIGHT:
                 clock[C_WALL_IMPULSE + side] += 2.0 * abs(d[i].vx)
                 d[i].vx = -d[i].vx
@@ -791,11 +790,11 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
             if count_walls == 1:
                 tally[T_STEP] += 1
                 stepped = True
-            predict(i, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             queue_update(q, qslot, leaf_base, queue, etime, i)
         else:
-            side = ev[i].partner
+            side = d[i].partner
             cx = np.int64(d[i].cx)
             cy = np.int64(d[i].cy)
             if side == RIGHT:
@@ -828,7 +827,7 @@ def run_segment(n_stop, d, ev, etime, image, cells, near, q, qslot, leaf_base,
                 clock[C_TIME] = t
                 return CELL_FULL
             tally[T_CELL] += 1
-            predict(i, t, d, ev, etime, cells, near, width, height, cw, ch, ncx, ncy,
+            predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             queue_update(q, qslot, leaf_base, queue, etime, i)
 
