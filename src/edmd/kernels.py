@@ -114,6 +114,12 @@ STALL_SPAN = 1e-12
 # Software prefetching pays once the state outgrows the L2 cache (~150 bytes per disk
 # against 2-4 MB); below that it is only extra instructions (-3% at N = 256).
 PREFETCH_FROM_N = 32768
+# Events are pipelined: while one is processed, the likely next one's misses are started
+# in three waves (its record; its cells, partner and queue path; its neighbours), each once
+# the previous has arrived. Its disk is read off the tree's upper levels only (cached),
+# ignoring sibling subtrees of fewer than 2^RUNNER_SKIP leaves: it is right 91% of the
+# time at N = 10^6, and a wrong guess costs only the wasted loads.
+RUNNER_SKIP = 8
 PREFETCH_LEVELS = 8  # queue levels prefetched per event (the upper ones stay cached)
 
 # Slots of the int64 "tally" array.
@@ -630,6 +636,51 @@ def observe(step, t, d, image, box, clock, obs,
             trace_unit[k] = clock[C_LOG_UNIT]
 # --------------------------------------------------------------------- the event loop
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def likely_next(q, leaf_base, i):
+    """The disk of the event after disk i's (the tree's root), most likely: the winner
+    among the siblings of i's path from level RUNNER_SKIP up."""
+    node = leaf_base + (i >> GROUP_SHIFT)
+    rt = np.inf
+    rw = 0
+    h = RUNNER_SKIP
+    while (node >> h) > 1:
+        s = (node >> h) ^ 1
+        better = earlier(q[s].time, q[s].disk, rt, rw)
+        rt = q[s].time if better else rt
+        rw = q[s].disk if better else rw
+        h += 1
+    return rw
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def prefetch_third_wave(d, cells, w, ncx, ncy):
+    """Disk w's neighbours and its partner's cells (after the second wave has arrived)."""
+    cx = np.int64(d[w].cx)
+    cy = np.int64(d[w].cy)
+    for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
+        for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+            row = ky * ncx + kx
+            for s in range(1, cells[row, 0] + 1):
+                prefetch(d, cells[row, s])
+    if d[w].kind == COLLISION:
+        j = d[w].partner
+        prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def prefetch_second_wave(d, q, cells, w, leaf_base, ncx, ncy):
+    """The misses disk w's event will take once its record is known (prefetched an event
+    earlier): its cells, its partner, its queue path."""
+    prefetch_block(cells, d[w].cx, d[w].cy, ncx, ncy)
+    if d[w].kind == COLLISION:
+        prefetch(d, d[w].partner)
+    node = leaf_base + (w >> GROUP_SHIFT)
+    for _ in range(PREFETCH_LEVELS):
+        prefetch(q, node)
+        node >>= 1
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def save_detectors(clock, stall_from, stall_span, stall_events, idle_events):
     """Keep the detectors' state across calls, so progress stops cannot hide a stall."""
     clock[C_STALL_FROM] = stall_from
@@ -666,6 +717,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
     idle_limit = 1000000 + 1000 * n
     far = n >= PREFETCH_FROM_N
     t = clock[C_TIME]
+    rw = 0  # the likely next event's disk (prefetching only)
     while True:
         t_event = q[1].time
         i = q[1].disk
@@ -682,6 +734,8 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             for _ in range(PREFETCH_LEVELS):
                 prefetch(q, node)
                 node >>= 1
+            rw = likely_next(q, leaf_base, i) if queue == TREE else i
+            prefetch(d, rw)  # its first wave; the second and third follow this event's work
             prefetch_block(cells, d[i].cx, d[i].cy, ncx, ncy)  # every event predicts i
         kind = d[i].kind
         if kind == COLLISION:
@@ -701,6 +755,8 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
                 d[i].t = t_event
                 predict(i, t_event, d, etime, cells, near, width, height, cw, ch,
                         ncx, ncy, periodic)
+                if far:
+                    prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
                 queue_update(q, qslot, leaf_base, queue, etime, i)
                 continue
         if t_event - stall_from <= stall_span:
@@ -769,8 +825,12 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             stepped = True
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
+            if far:
+                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
             predict(j, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
+            if far:
+                prefetch_third_wave(d, cells, rw, ncx, ncy)
             if queue == TREE:
                 tree_update_pair(q, leaf_base, etime, i, j)
             else:
@@ -792,6 +852,8 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
                 stepped = True
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
+            if far:
+                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
             queue_update(q, qslot, leaf_base, queue, etime, i)
         else:
             side = d[i].partner
@@ -829,6 +891,8 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             tally[T_CELL] += 1
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
+            if far:
+                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
             queue_update(q, qslot, leaf_base, queue, etime, i)
 
         if stepped:
