@@ -653,8 +653,8 @@ def likely_next(q, leaf_base, i):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def prefetch_third_wave(d, cells, w, ncx, ncy):
-    """Disk w's neighbours and its partner's cells (after the second wave has arrived)."""
+def prefetch_neighbours(d, cells, w, ncx, ncy):
+    """The records of the disks in the 3x3 block of cells around disk w's."""
     cx = np.int64(d[w].cx)
     cy = np.int64(d[w].cy)
     for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
@@ -662,6 +662,12 @@ def prefetch_third_wave(d, cells, w, ncx, ncy):
             row = ky * ncx + kx
             for s in range(1, cells[row, 0] + 1):
                 prefetch(d, cells[row, s])
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def prefetch_third_wave(d, cells, w, ncx, ncy):
+    """Disk w's neighbours and its partner's cells (after the second wave has arrived)."""
+    prefetch_neighbours(d, cells, w, ncx, ncy)
     if d[w].kind == COLLISION:
         j = d[w].partner
         prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)
@@ -786,6 +792,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             d[j].t = t
             if far:
                 prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)  # for predict(j) below
+                prefetch_neighbours(d, cells, j, ncx, ncy)
             dx = d[j].x - d[i].x
             dy = d[j].y - d[i].y
             if periodic == 1:
