@@ -1,6 +1,8 @@
 """The event queues against the definition of their order: the root is always the earliest
 (event time, disk index), ties to the lower disk, after any sequence of updates."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -48,3 +50,20 @@ def test_disk_records_start_on_cache_lines():
     assert K.DISK.itemsize == 64
     for name in ("disks", "event_times", "cells", "tree"):
         assert getattr(sim, name).ctypes.data % 64 == 0, name
+
+
+def test_large_n_pipelined_path_pops_the_same_events_as_the_heap():
+    """From N = PREFETCH_FROM_N on, the tree path also reads the likely next event's
+    records ahead (kernels.likely_next); that must change nothing but timing."""
+    side = math.isqrt(K.PREFETCH_FROM_N) + 1
+    spec = RunSpec(geometry="tight", lx=side, ly=side, phi=1.1, collisions=20000,
+                   record_pairs=True)
+    pos, vel, w, h = geometry.initial_state(spec)
+    assert pos.shape[0] >= K.PREFETCH_FROM_N
+    pairs = []
+    for queue in ("tree", "heap"):
+        sim = Simulation(spec, pos, vel, w, h, queue=queue)
+        sim.start()
+        sim.run_to(spec.collisions)
+        pairs.append(sim.pairs.copy())
+    np.testing.assert_array_equal(pairs[0], pairs[1])
