@@ -29,12 +29,28 @@ bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
   compilation 27.6 -> 7.7 s, same speed.
 - round 3, rejected: skipping the partner just collided with in predict (10% fewer pair
   tests, no measurable gain).
-- N = 10^6 stays 5.4-5.6x slower per collision than N = 256, at the same dynamical state too
-  (same_state_comparison): its state (150 bytes per disk) lives in DRAM, whose latency here
-  is 150-185 ns per dependent load (pointer chase over 64-256 MB; 55 ns at 16 MB), and an
-  event is a chain of dependent loads (queue root -> disk -> partner -> cells ->
-  neighbours). 1.7 us per collision is about 10 such latencies; prefetching (above) overlaps
-  some of them.
+- round 4 (N = 10^6, area fraction 0.72, 2 collisions per disk; the machine's rates drift
+  by +-10% over minutes, so each pair of variants ran alternately 2-3 times), kept:
+  the state arrays aligned to 128 bytes, 0.52 -> 0.58 (numpy starts large arrays 16 bytes
+  past a page, so every 64-byte DISK record straddled two cache lines); tree leaves that are
+  groups of 8 disks' event times (one cache line, scanned branch-free), so the tree is 8x
+  smaller and 3 levels shorter, +3-7% (groups of 4 or 16: slower); the predicted event in
+  the DISK record (no EVENT array), +3-5%; pipelining the likely next event (the winner of
+  the tree's upper levels without the popped disk, right 91% of the time): its record
+  prefetched at the top of the current event, its cells, partner and queue path after the
+  first prediction, its neighbours after the second, 0.63 -> 0.91; the partner's neighbours
+  prefetched before the first prediction, +5%.
+- round 4, rejected: re-predicting at once the disks whose predicted partner just changed
+  course (instead of popping their stale predictions later): 1.04 re-predictions per
+  collision replace 0.41 stale pops (most such disks get a new event before their stale
+  one would pop), -8%; cells as 16-byte rows with an EMPTY sentinel instead of a count
+  (fewer cache lines per 3x3 block), no gain; the third prefetch wave also after stale,
+  wall and cell events, and the popped disk's neighbours at the top: within the noise.
+- Where N = 10^6 stands: the hot state is ~110 bytes per disk (DISK 64, cells ~22, etime 8,
+  tree 16) and lives in DRAM, whose latency here is 150-185 ns per dependent load (pointer
+  chase over 64-256 MB; 55 ns at 16 MB). With the pipeline, profiles show the remaining
+  time in prefetch instructions waiting for a free line-fill buffer and in the first loads
+  of each prediction's candidates: memory parallelism, not latency, is now the limit.
 """
 
 from __future__ import annotations

@@ -69,6 +69,7 @@ def cell_capacity(cw, ch):
 # every neighbour's position, velocity and local time: with one array per quantity that
 # was three or four cache lines per neighbour (the cost at large N), here it is one.
 # Numba compiles record fields to constant offsets, so indexing needs no stride arithmetic.
+# One line only if the array starts on one: the engine allocates it aligned.
 DISK = np.dtype([
     ("x", np.float64), ("y", np.float64),  # position at the disk's local time t
     ("vx", np.float64), ("vy", np.float64),
@@ -111,7 +112,7 @@ CLOCK_SIZE = 16
 RESUM_FACTOR = math.exp(-1.0)
 IDLE_LEAK = 10000
 STALL_SPAN = 1e-12
-# Software prefetching pays once the state outgrows the L2 cache (~150 bytes per disk
+# Software prefetching pays once the state outgrows the L2 cache (~110 bytes per disk
 # against 2-4 MB); below that it is only extra instructions (-3% at N = 256).
 PREFETCH_FROM_N = 32768
 # Events are pipelined: while one is processed, the likely next one's misses are started
