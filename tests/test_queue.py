@@ -54,7 +54,7 @@ def test_disk_records_start_on_cache_lines():
 
 def test_large_n_pipelined_path_pops_the_same_events_as_the_heap():
     """From N = PREFETCH_FROM_N on, the tree path also reads the likely next event's
-    records ahead (kernels.likely_next); that must change nothing but timing."""
+    records ahead (kernels.likely_next_two); that must change nothing but timing."""
     side = math.isqrt(K.PREFETCH_FROM_N) + 1
     spec = RunSpec(geometry="tight", lx=side, ly=side, phi=1.1, collisions=20000,
                    record_pairs=True)

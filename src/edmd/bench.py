@@ -39,7 +39,9 @@ bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
   the tree's upper levels without the popped disk, right 91% of the time): its record
   prefetched at the top of the current event, its cells, partner and queue path after the
   first prediction, its neighbours after the second, 0.63 -> 0.91; the partner's neighbours
-  prefetched before the first prediction, +5%.
+  prefetched before the first prediction, +5%; the pipeline two events deep (the likely
+  event after next, right 84% of the time, gets its record prefetched, so the next one's
+  second wave starts at the top), +10-15%: 0.95 -> 1.04-1.10.
 - round 4, rejected: re-predicting at once the disks whose predicted partner just changed
   course (instead of popping their stale predictions later): 1.04 re-predictions per
   collision replace 0.41 stale pops (most such disks get a new event before their stale

@@ -115,11 +115,12 @@ STALL_SPAN = 1e-12
 # Software prefetching pays once the state outgrows the L2 cache (~110 bytes per disk
 # against 2-4 MB); below that it is only extra instructions (-3% at N = 256).
 PREFETCH_FROM_N = 32768
-# Events are pipelined: while one is processed, the likely next one's misses are started
-# in three waves (its record; its cells, partner and queue path; its neighbours), each once
-# the previous has arrived. Its disk is read off the tree's upper levels only (cached),
-# ignoring sibling subtrees of fewer than 2^RUNNER_SKIP leaves: it is right 91% of the
-# time at N = 10^6, and a wrong guess costs only the wasted loads.
+# Events are pipelined: while one is processed, the cache misses of the likely next two
+# are started in three waves, each once the previous one has arrived: the record of the
+# event after next; the next one's cells, partner and queue path; then its neighbours.
+# The two disks are read off the tree's upper levels only (cached), ignoring sibling
+# subtrees of fewer than 2^RUNNER_SKIP leaves: at N = 10^6 the guesses are right 91% and
+# 84% of the time, and a wrong guess costs only the wasted loads.
 RUNNER_SKIP = 8
 PREFETCH_LEVELS = 8  # queue levels prefetched per event (the upper ones stay cached)
 
@@ -637,20 +638,40 @@ def observe(step, t, d, image, box, clock, obs,
             trace_unit[k] = clock[C_LOG_UNIT]
 # --------------------------------------------------------------------- the event loop
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def likely_next(q, leaf_base, i):
-    """The disk of the event after disk i's (the tree's root), most likely: the winner
-    among the siblings of i's path from level RUNNER_SKIP up."""
+def likely_next_two(q, leaf_base, i):
+    """The disks of the two events after disk i's (the root), most likely: the best and
+    second-best siblings of i's path from level RUNNER_SKIP up, the latter also against the
+    siblings of the best one's own path inside its subtree."""
     node = leaf_base + (i >> GROUP_SHIFT)
-    rt = np.inf
-    rw = 0
+    t1 = np.inf
+    w1 = 0
+    s1 = 1
+    t2 = np.inf
+    w2 = 0
     h = RUNNER_SKIP
     while (node >> h) > 1:
         s = (node >> h) ^ 1
-        better = earlier(q[s].time, q[s].disk, rt, rw)
-        rt = q[s].time if better else rt
-        rw = q[s].disk if better else rw
+        st = q[s].time
+        sw = q[s].disk
+        first = earlier(st, sw, t1, w1)
+        second = earlier(st, sw, t2, w2)
+        t2 = t1 if first else (st if second else t2)
+        w2 = w1 if first else (sw if second else w2)
+        t1 = st if first else t1
+        w1 = sw if first else w1
+        s1 = s if first else s1
         h += 1
-    return rw
+    node = leaf_base + (w1 >> GROUP_SHIFT)
+    h = RUNNER_SKIP
+    while (node >> h) > s1:  # the path from w1's leaf up to (not including) s1
+        s = (node >> h) ^ 1
+        st = q[s].time
+        sw = q[s].disk
+        second = earlier(st, sw, t2, w2)
+        t2 = st if second else t2
+        w2 = sw if second else w2
+        h += 1
+    return w1, w2
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -725,6 +746,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
     far = n >= PREFETCH_FROM_N
     t = clock[C_TIME]
     rw = 0  # the likely next event's disk (prefetching only)
+    rw2 = 0  # and the one after
     while True:
         t_event = q[1].time
         i = q[1].disk
@@ -741,8 +763,10 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             for _ in range(PREFETCH_LEVELS):
                 prefetch(q, node)
                 node >>= 1
-            rw = likely_next(q, leaf_base, i) if queue == TREE else i
-            prefetch(d, rw)  # its first wave; the second and third follow this event's work
+            if queue == TREE:
+                rw, rw2 = likely_next_two(q, leaf_base, i)
+            prefetch(d, rw2)  # first wave of the event after next
+            prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)  # rw's record is here
             prefetch_block(cells, d[i].cx, d[i].cy, ncx, ncy)  # every event predicts i
         kind = d[i].kind
         if kind == COLLISION:
@@ -763,7 +787,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
                 predict(i, t_event, d, etime, cells, near, width, height, cw, ch,
                         ncx, ncy, periodic)
                 if far:
-                    prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
+                    prefetch_third_wave(d, cells, rw, ncx, ncy)
                 queue_update(q, qslot, leaf_base, queue, etime, i)
                 continue
         if t_event - stall_from <= stall_span:
@@ -834,11 +858,9 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             if far:
-                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
+                prefetch_third_wave(d, cells, rw, ncx, ncy)
             predict(j, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            if far:
-                prefetch_third_wave(d, cells, rw, ncx, ncy)
             if queue == TREE:
                 tree_update_pair(q, leaf_base, etime, i, j)
             else:
@@ -861,7 +883,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             if far:
-                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
+                prefetch_third_wave(d, cells, rw, ncx, ncy)
             queue_update(q, qslot, leaf_base, queue, etime, i)
         else:
             side = d[i].partner
@@ -900,7 +922,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
             if far:
-                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)
+                prefetch_third_wave(d, cells, rw, ncx, ncy)
             queue_update(q, qslot, leaf_base, queue, etime, i)
 
         if stepped:
