@@ -33,10 +33,21 @@ def test_engine_throughput_rows(tmp_path):
         assert row["collisions_per_second"] > 0 and row["collisions_per_cpu_second"] > 0
         assert row["events_per_collision"] >= 1 and 0 <= row["stale_per_collision"] < 5
         assert row["array_mb"] > 0 and row["peak_rss_mb"] > row["array_mb"]
+        assert row["repeats"] == 2  # best of two runs
     assert {(r["N"], round(r["area_fraction"], 2)) for r in rows} == {
         (64, 0.39), (64, 0.72), (256, 0.39), (256, 0.72)}
     bench.write_rows(rows, tmp_path / "engine.csv")
     assert (tmp_path / "engine.csv").read_text().count("\n") == 5
+
+
+def test_same_state_rows_share_one_state_and_one_ratio():
+    rows = bench.same_state_comparison(n_small=16, n_large=64, small_runs=3, large_repeats=2)
+    small, large = rows
+    assert (small["N"], small["repeats"], large["N"], large["repeats"]) == (16, 3, 64, 2)
+    # Same collisions per disk from the lattice start, so the same state at both sizes.
+    assert small["collisions"] / (3 * 16) == large["collisions"] / 64 == 2
+    ratio = small["collisions_per_second"] / large["collisions_per_second"]
+    assert small["slowdown_large_vs_small"] == large["slowdown_large_vs_small"] == ratio
 
 
 def test_brute_force_throughput_row():

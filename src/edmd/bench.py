@@ -151,42 +151,51 @@ def measure(n: int, area_fraction: float, collisions_per_disk: float,
 def engine_throughput(n_values=DEFAULT_N, area_fractions=DEFAULT_AREA_FRACTIONS,
                       collisions_per_disk=DEFAULT_COLLISIONS_PER_DISK,
                       warmup_per_disk=0.5, queue: str = "tree", e: float = 0.5,
-                      seed: int = 1) -> list[dict]:
+                      seed: int = 1, repeats: int = 2) -> list[dict]:
     """Collisions per second for each N and area fraction (walls, tight lattice, e = 0.5).
 
-    `collisions_per_disk` is a number or a dict {N: number} (nearest N is used).
+    `collisions_per_disk` is a number or a dict {N: number} (nearest N is used). Each row
+    is the best of `repeats` identical runs by CPU-time rate: on a shared machine a single
+    run's rate drifts by 10-20%, and the best run is the least disturbed one.
     `peak_rss_mb` is the process's peak resident memory so far (monotone over the rows:
     run the largest N last); `array_mb` is the exact size of the simulation's arrays."""
     _warm_kernels(queue)
     rows = []
     for n in n_values:
         for eta in area_fractions:
-            rows.append(measure(n, eta, _per_disk(collisions_per_disk, n),
-                                warmup_per_disk=warmup_per_disk, queue=queue, e=e, seed=seed))
+            runs = [measure(n, eta, _per_disk(collisions_per_disk, n),
+                            warmup_per_disk=warmup_per_disk, queue=queue, e=e, seed=seed)
+                    for _ in range(repeats)]
+            best = max(runs, key=lambda r: r["collisions_per_cpu_second"])
+            best["repeats"] = repeats
+            rows.append(best)
     return rows
 
 
 def same_state_comparison(n_small: int = 256, n_large: int = 1_000_000,
                           area_fraction: float = 0.72, collisions_per_disk: float = 2,
                           warmup_per_disk: float = 0.5, small_runs: int = 400,
-                          e: float = 0.5) -> list[dict]:
+                          large_repeats: int = 2, e: float = 0.5) -> list[dict]:
     """Cost per collision against N at the same dynamical state. The throughput rows time
     N = 256 over thousands of collisions per disk (a cooled, clustered state) but N = 10^6
     over 2 (the young lattice state: more stale predictions, other event mix), so their
     ratio mixes the effect of N with that of the state. Here both sizes run the same
     collisions per disk from the lattice start; the small box repeats from `small_runs`
-    seeds to time enough collisions. Rates are kernel-time rates summed over the runs."""
+    seeds to time enough collisions; the large one is the best of `large_repeats` runs (see
+    engine_throughput). Rates are kernel-time rates summed over the runs."""
     _warm_kernels("tree")
     rows = []
-    for n, runs in ((n_small, small_runs), (n_large, 1)):
-        parts = [measure(n, area_fraction, collisions_per_disk, warmup_per_disk=warmup_per_disk,
-                         e=e, seed=seed) for seed in range(1, runs + 1)]
+    for n, runs, repeats in ((n_small, small_runs, 1), (n_large, 1, large_repeats)):
+        parts = [max((measure(n, area_fraction, collisions_per_disk,
+                              warmup_per_disk=warmup_per_disk, e=e, seed=seed)
+                      for _ in range(repeats)), key=lambda r: r["collisions_per_second"])
+                 for seed in range(1, runs + 1)]
         col = sum(r["collisions"] for r in parts)
         kernel = sum(r["kernel_seconds"] for r in parts)
         cpu = sum(r["cpu_seconds"] for r in parts)
         rows.append({
             "N": n, "area_fraction": parts[0]["area_fraction"], "phi": parts[0]["phi"],
-            "queue": "tree", "collisions": col, "repeats": runs,
+            "queue": "tree", "collisions": col, "repeats": max(runs, repeats),
             "warmup_collisions": parts[0]["warmup_collisions"],
             "kernel_seconds": kernel, "cpu_seconds": cpu,
             "collisions_per_second": col / kernel,
