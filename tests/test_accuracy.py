@@ -101,6 +101,9 @@ def test_stress_run_checks_and_writes_counters(tmp_path):
     assert summary["min_wall_clearance"] >= 1 - 1e-9
     assert summary["max_abs_log_E_difference"] < 1e-9 and summary["log_E_finite"]
     assert summary["renormalisations"] >= 7 and summary["peak_rss_mb"] > 10
+    # The rate times the event loop only, not the checks at the stops.
+    assert 0 < summary["run_cpu_s"] < summary["cpu_s"]
+    assert summary["collisions_per_cpu_s"] == pytest.approx(40000 / summary["run_cpu_s"])
     from edmd.io import read_run
 
     assert read_run(tmp_path / "run.h5").counters["renormalisations"] == summary[

@@ -362,10 +362,12 @@ def stress_run(spec: RunSpec, chunks: int = 100, out=None):
     rows = []
     step = max(1, spec.collisions // chunks)
     log_e0 = sim.log_energy()
-    last_cpu, last_n = cpu_seconds(), 0
+    run_cpu = 0.0  # CPU time inside the event loop only (the checks below are not timed)
     while sim.step < spec.collisions:
+        before_cpu, before_n = cpu_seconds(), sim.step
         sim.run_to(min(spec.collisions, sim.step + step))
         cpu = cpu_seconds()
+        run_cpu += cpu - before_cpu
         x = sim.positions_now()
         log_running = sim.log_energy()
         v = sim.vel
@@ -382,15 +384,14 @@ def stress_run(spec: RunSpec, chunks: int = 100, out=None):
             wall_clearance=wall_clearance(x, width, height) if spec.boundary == "walls"
             else math.nan,
             renormalisations=c["renormalisations"], wall_hits=c["wall_hits"],
-            collisions_per_cpu_s=(sim.step - last_n) / max(cpu - last_cpu, 1e-12),
+            collisions_per_cpu_s=(sim.step - before_n) / max(cpu - before_cpu, 1e-12),
             cpu_s=cpu - c0, wall_s=time.perf_counter() - t0, peak_rss_mb=peak_rss_mb()))
-        last_cpu, last_n = cpu, sim.step
     summary = dict(
         n_disks=sim.n, collisions=sim.step, geometry=spec.geometry, phi=spec.phi,
         e=spec.tangential_restitution, area_fraction=geometry.area_fraction(sim.n, width,
                                                                             height),
         setup_cpu_s=setup, cpu_s=cpu_seconds() - c0, wall_s=time.perf_counter() - t0,
-        collisions_per_cpu_s=sim.step / max(cpu_seconds() - c0 - setup, 1e-12),
+        run_cpu_s=run_cpu, collisions_per_cpu_s=sim.step / max(run_cpu, 1e-12),
         peak_rss_mb=peak_rss_mb(),
         min_pair_distance=min(r["min_pair_distance"] for r in rows),
         min_wall_clearance=min(r["wall_clearance"] for r in rows),
