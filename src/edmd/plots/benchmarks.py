@@ -153,7 +153,8 @@ def stress_figure(rows, summary):
     ax.set_yscale("log")
     ax.set_xlabel("$n_{col}$")
     ax.set_title("checks at every stop (> 0: no overlap)", fontsize=8)
-    ax.legend(fontsize=5.5)
+    ax.set_ylim(top=ax.get_ylim()[1] * 1e4)  # head room: the legend sits above the points
+    ax.legend(fontsize=5.5, loc="upper center")
     panel_label(ax, "b")
     ax = axes[2]
     ax.plot(n, _col(rows, "collisions_per_cpu_s") / 1e6, color="C0")
