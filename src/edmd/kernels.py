@@ -476,7 +476,10 @@ def heap_update(q, qslot, i, t):
     heap_place(q, qslot, s, t, w)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+# Not inlined, nor are the prefetch waves below: each has several call sites, and
+# inlining them all took the kernels' compilation from 10.4 to 14.1 s for no measurable
+# speed (N = 256 and 10^6).
+@njit(cache=True, error_model="numpy", _nrt=False)
 def queue_update(q, qslot, leaf_base, queue, etime, i):
     """Disk i's next event is now at time etime[i]."""
     if queue == TREE:
@@ -636,8 +639,10 @@ def observe(step, t, d, image, box, clock, obs,
                 trace_vel[k, m, 0] = d[trace_disks[m]].vx
                 trace_vel[k, m, 1] = d[trace_disks[m]].vy
             trace_unit[k] = clock[C_LOG_UNIT]
+
+
 # --------------------------------------------------------------------- the event loop
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def likely_next_two(q, leaf_base, i):
     """The disks of the two events after disk i's (the root), most likely: the best and
     second-best siblings of i's path from level RUNNER_SKIP up, the latter also against the
@@ -674,7 +679,7 @@ def likely_next_two(q, leaf_base, i):
     return w1, w2
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def prefetch_neighbours(d, cells, w, ncx, ncy):
     """The records of the disks in the 3x3 block of cells around disk w's."""
     cx = np.int64(d[w].cx)
@@ -686,7 +691,7 @@ def prefetch_neighbours(d, cells, w, ncx, ncy):
                 prefetch(d, cells[row, s])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def prefetch_third_wave(d, cells, w, ncx, ncy):
     """Disk w's neighbours and its partner's cells (after the second wave has arrived)."""
     prefetch_neighbours(d, cells, w, ncx, ncy)
@@ -695,7 +700,7 @@ def prefetch_third_wave(d, cells, w, ncx, ncy):
         prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def prefetch_second_wave(d, q, cells, w, leaf_base, ncx, ncy):
     """The misses disk w's event will take once its record is known (prefetched an event
     earlier): its cells, its partner, its queue path."""
