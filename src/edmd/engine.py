@@ -22,8 +22,8 @@ CACHE_LINE = 64
 
 def zeros_aligned(shape, dtype, align: int = 2 * CACHE_LINE) -> np.ndarray:
     """np.zeros whose data start on an `align`-byte boundary. numpy's large arrays start
-    16 bytes past a page boundary, so every 64-byte DISK record would straddle two cache
-    lines and cost two memory loads instead of one."""
+    16 bytes past a cache-line boundary (measured here), so every 64-byte DISK record
+    would straddle two cache lines and cost two memory loads instead of one."""
     dtype = np.dtype(dtype)
     count = int(np.prod(shape))
     raw = np.zeros(count * dtype.itemsize + align, np.uint8)
@@ -125,8 +125,8 @@ class Simulation:
         self.queue_ready = False
 
     def _rebuild_queue(self):
-        K.predict_all(self.disks, self.event_times, self.cells, self.near, self.box, self.grid,
-                      self.tree, self.qslot, self.leaf_base, 0.0)
+        K.predict_all(self.disks, self.event_times, self.cells, self.near, self.box,
+                      self.grid, self.tree, self.qslot, self.leaf_base, 0.0)
 
     @property
     def step(self) -> int:
@@ -147,11 +147,11 @@ class Simulation:
                 self.queue_ready = True
             t0 = time.perf_counter()
             status = K.run_segment(
-                min(n_stop, self.segment_end), self.disks, self.event_times, self.last_collision, self.image,
-                self.cells, self.near, self.tree, self.qslot, self.leaf_base,
-                self.box, self.grid, self.clock, self.tally, self.obs, self.log_e,
-                self.snap_pos, self.snap_vel, self.snap_unit, self.snap_log_e,
-                self.trace_disks, self.trace_vel, self.trace_unit, self.pairs)
+                min(n_stop, self.segment_end), self.disks, self.event_times,
+                self.last_collision, self.image, self.cells, self.near, self.tree,
+                self.qslot, self.leaf_base, self.box, self.grid, self.clock, self.tally,
+                self.obs, self.log_e, self.snap_pos, self.snap_vel, self.snap_unit,
+                self.snap_log_e, self.trace_disks, self.trace_vel, self.trace_unit, self.pairs)
             self.wall_time += time.perf_counter() - t0
             if status == K.LOG_DROP or self.step >= self.segment_end:
                 self.renormalise()
