@@ -48,11 +48,16 @@ bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
   one would pop), -8%; cells as 16-byte rows with an EMPTY sentinel instead of a count
   (fewer cache lines per 3x3 block), no gain; the third prefetch wave also after stale,
   wall and cell events, and the popped disk's neighbours at the top: within the noise.
+- round 4, final (engine.csv, best of 2): N = 256 3.40 M/s, N = 10^6 1.06 M/s at area
+  fraction 0.72; per collision 2.7x slower at the same state (same_state_comparison), 3.2x
+  in the throughput rows (cooled N = 256 against young N = 10^6), 3.0x between the stress
+  runs (10^8 collisions at N = 256, 2 x 10^7 at N = 10^6).
 - Where N = 10^6 stands: the hot state is ~110 bytes per disk (DISK 64, cells ~22, etime 8,
   tree 16) and lives in DRAM, whose latency here is 150-185 ns per dependent load (pointer
   chase over 64-256 MB; 55 ns at 16 MB). With the pipeline, profiles show the remaining
   time in prefetch instructions waiting for a free line-fill buffer and in the first loads
   of each prediction's candidates: memory parallelism, not latency, is now the limit.
+  Prefetching makes no measurable difference at N = 65536 (~7 MB, cache-resident).
 """
 
 from __future__ import annotations
