@@ -193,6 +193,12 @@ def pipeline_figure(rows):
     return fig
 
 
+def _n_label(n: int) -> str:
+    """256, 65536, $10^6$: powers of ten as powers, other sizes in full."""
+    e = round(math.log10(n))
+    return f"$10^{{{e}}}$" if n == 10**e and e >= 4 else str(n)
+
+
 def engine_figure(rows):
     """Collisions per CPU second (a) against N, one line per area fraction (and the two sizes
     compared at the same dynamical state, with their ratio), (b) against area
@@ -234,14 +240,15 @@ def engine_figure(rows):
                          np.nan) for n in ns]
             axes[2].bar(np.arange(len(ns)) + 0.4 * (qi - (len(queues) - 1) / 2), vals, 0.4,
                         label=q, color=f"C{qi}")
-        axes[2].set_xticks(range(len(ns)), [f"{n:g}" for n in ns])
+        axes[2].set_xticks(range(len(ns)), [_n_label(n) for n in ns])
         axes[2].set_xlabel("N (area fraction 0.72)")
         axes[2].set_yscale("log")
     brute = [r for r in rows if r.get("table") == "brute_force"]
     if brute:
         axes[2].axhline(brute[0][key], color="k", ls="--", lw=0.7,
                         label=f"brute force, N = {int(brute[0]['N'])}")
-    axes[2].legend(fontsize=5.5)
+    axes[2].set_ylim(top=axes[2].get_ylim()[1] * 30)  # head room: the legend above the bars
+    axes[2].legend(fontsize=5.5, loc="upper right")
     axes[2].set_title("event queues", fontsize=8)
     panel_label(axes[2], "c")
     return fig
