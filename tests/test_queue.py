@@ -26,9 +26,9 @@ def test_root_is_the_earliest_event_with_ties_to_the_lower_disk(n, queue):
     # Few distinct times, so ties (within a leaf group and across groups) are common.
     etime[:n] = rng.integers(0, 5, n).astype(float)
     leaf_base = K.leaf_base_for(n)
-    q = np.zeros(K.queue_rows(n), K.NODE)
-    qslot = np.zeros(n, np.int64)
     code = K.QUEUES[queue]
+    q = np.zeros(K.queue_rows(n, code), K.NODE)
+    qslot = np.zeros(n, np.int64)
     K.queue_build(q, qslot, leaf_base, code, etime, n)
     assert np.all(np.isinf(etime[n:]))  # padding of the last leaf group never wins
     for step in range(400):

@@ -68,7 +68,7 @@ class Simulation:
         self.near = np.zeros(K.NEAR_SIZE, np.uint32)  # scratch: a prediction's candidates
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
-        self.tree = zeros_aligned(K.queue_rows(n), K.NODE)  # (time, disk) rows of the queue
+        self.tree = zeros_aligned(K.queue_rows(n, K.QUEUES[queue]), K.NODE)  # (time, disk) rows of the queue
         self.qslot = np.zeros(n, np.int64)  # heap row of each disk (heap queue only)
         self.clock = np.zeros(K.CLOCK_SIZE)
         self.tally = np.zeros(K.TALLY_SIZE, np.int64)

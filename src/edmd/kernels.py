@@ -361,10 +361,10 @@ def event_time_rows(n):
     return -(-n // GROUP) * GROUP
 
 
-def queue_rows(n):
-    """Rows of `q`: a tournament tree over leaf_base >= n / GROUP leaves, or a heap in
-    rows 1..n."""
-    return max(2 * leaf_base_for(n), n + 1)
+def queue_rows(n, queue):
+    """Rows of `q`: a tournament tree over leaf_base >= n / GROUP leaves (TREE), or a heap
+    in rows 1..n (HEAP)."""
+    return 2 * leaf_base_for(n) if queue == TREE else n + 1
 
 
 def leaf_base_for(n):
@@ -707,6 +707,13 @@ def prefetch_second_wave(d, q, cells, w, leaf_base, ncx, ncy):
     prefetch_block(cells, d[w].cx, d[w].cy, ncx, ncy)
     if d[w].kind == COLLISION:
         prefetch(d, d[w].partner)
+    prefetch_queue_path(q, leaf_base, w)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def prefetch_queue_path(q, leaf_base, w):
+    """The lower PREFETCH_LEVELS nodes of disk w's path in the tree (the upper ones stay
+    cached)."""
     node = leaf_base + (w >> GROUP_SHIFT)
     for _ in range(PREFETCH_LEVELS):
         prefetch(q, node)
@@ -749,6 +756,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
     idle_events = int(clock[C_IDLE_EVENTS])
     idle_limit = 1000000 + 1000 * n
     far = n >= PREFETCH_FROM_N
+    ahead = far and queue == TREE  # the pipeline reads its guesses off the tree
     t = clock[C_TIME]
     rw = 0  # the likely next event's disk (prefetching only)
     rw2 = 0  # and the one after
@@ -764,24 +772,18 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             # lower levels of its queue path (the upper ones stay cached).
             prefetch(d, i)
             prefetch(etime, i)
-            node = leaf_base + (i >> GROUP_SHIFT)
-            for _ in range(PREFETCH_LEVELS):
-                prefetch(q, node)
-                node >>= 1
-            if queue == TREE:
+            prefetch_queue_path(q, leaf_base, i)
+            if ahead:
                 rw, rw2 = likely_next_two(q, leaf_base, i)
-            prefetch(d, rw2)  # first wave of the event after next
-            prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)  # rw's record is here
+                prefetch(d, rw2)  # first wave of the event after next
+                prefetch_second_wave(d, q, cells, rw, leaf_base, ncx, ncy)  # rw's is here
             prefetch_block(cells, d[i].cx, d[i].cy, ncx, ncy)  # every event predicts i
         kind = d[i].kind
         if kind == COLLISION:
             j = d[i].partner
             if far:
                 prefetch(etime, j)
-                node = leaf_base + (j >> GROUP_SHIFT)
-                for _ in range(PREFETCH_LEVELS):
-                    prefetch(q, node)
-                    node >>= 1
+                prefetch_queue_path(q, leaf_base, j)
             if d[j].count != d[i].pcount:
                 # Stale: the partner changed course. Re-predict i from that moment.
                 tally[T_STALE] += 1
@@ -791,7 +793,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
                 d[i].t = t_event
                 predict(i, t_event, d, etime, cells, near, width, height, cw, ch,
                         ncx, ncy, periodic)
-                if far:
+                if ahead:
                     prefetch_third_wave(d, cells, rw, ncx, ncy)
                 queue_update(q, qslot, leaf_base, queue, etime, i)
                 continue
@@ -862,7 +864,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             stepped = True
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            if far:
+            if ahead:
                 prefetch_third_wave(d, cells, rw, ncx, ncy)
             predict(j, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
@@ -887,7 +889,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
                 stepped = True
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            if far:
+            if ahead:
                 prefetch_third_wave(d, cells, rw, ncx, ncy)
             queue_update(q, qslot, leaf_base, queue, etime, i)
         else:
@@ -926,7 +928,7 @@ def run_segment(n_stop, d, etime, tlast, image, cells, near, q, qslot, leaf_base
             tally[T_CELL] += 1
             predict(i, t, d, etime, cells, near, width, height, cw, ch, ncx, ncy,
                     periodic)
-            if far:
+            if ahead:
                 prefetch_third_wave(d, cells, rw, ncx, ncy)
             queue_update(q, qslot, leaf_base, queue, etime, i)
 
