@@ -69,7 +69,8 @@ class Simulation:
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
         self.tree = zeros_aligned(K.queue_rows(n, K.QUEUES[queue]), K.NODE)  # (time, disk) rows of the queue
-        self.qslot = np.zeros(n, np.int64)  # heap row of each disk (heap queue only)
+        # Heap row of each disk; the tree never reads it.
+        self.qslot = np.zeros(n if queue == "heap" else 0, np.int64)
         self.clock = np.zeros(K.CLOCK_SIZE)
         self.tally = np.zeros(K.TALLY_SIZE, np.int64)
         # Target energy after renormalisation: mean |v|^2 = 1 per disk.
