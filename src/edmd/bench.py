@@ -31,8 +31,8 @@ bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
   tests, no measurable gain).
 - round 4 (N = 10^6, area fraction 0.72, 2 collisions per disk; the machine's rates drift
   by +-10% over minutes, so each pair of variants ran alternately 2-3 times), kept:
-  the state arrays aligned to 128 bytes, 0.52 -> 0.58 (numpy starts large arrays 16 bytes
-  past a page, so every 64-byte DISK record straddled two cache lines); tree leaves that are
+  the state arrays aligned to 128 bytes, 0.52 -> 0.58 (numpy started large arrays 16 bytes
+  past a cache-line boundary, so every 64-byte DISK record straddled two cache lines); tree leaves that are
   groups of 8 disks' event times (one cache line, scanned branch-free), so the tree is 8x
   smaller and 3 levels shorter, +3-7% (groups of 4 or 16: slower); the predicted event in
   the DISK record (no EVENT array), +3-5%; pipelining the likely next event (the winner of
@@ -48,12 +48,13 @@ bit-identical at N = 256 (area fractions 0.39, 0.72) and 10^6):
   one would pop), -8%; cells as 16-byte rows with an EMPTY sentinel instead of a count
   (fewer cache lines per 3x3 block), no gain; the third prefetch wave also after stale,
   wall and cell events, and the popped disk's neighbours at the top: within the noise.
-- round 4, final (engine.csv, best of 2): N = 256 3.40 M/s, N = 10^6 1.06 M/s at area
-  fraction 0.72; per collision 2.7x slower at the same state (same_state_comparison), 3.2x
-  in the throughput rows (cooled N = 256 against young N = 10^6), 3.0x between the stress
-  runs (10^8 collisions at N = 256, 2 x 10^7 at N = 10^6).
-- Where N = 10^6 stands: the hot state is ~110 bytes per disk (DISK 64, cells ~22, etime 8,
-  tree 16) and lives in DRAM, whose latency here is 150-185 ns per dependent load (pointer
+- round 4, final (engine.csv, best of 2): N = 256 3.34 M/s, N = 10^6 1.12 M/s at area
+  fraction 0.72; per collision 2.6x slower at the same state (same_state_comparison; 2.6-2.8
+  over four regenerations), 3.0x in the throughput rows (cooled N = 256 against young
+  N = 10^6; 3.0-3.2), 3.0x between the stress runs (10^8 collisions at N = 256, 2 x 10^7
+  at N = 10^6).
+- Where N = 10^6 stands: the hot state is ~100 bytes per disk (DISK 64, cells ~22, etime 8,
+  tree 4) and lives in DRAM, whose latency here is 150-185 ns per dependent load (pointer
   chase over 64-256 MB; 55 ns at 16 MB). With the pipeline, profiles show the remaining
   time in prefetch instructions waiting for a free line-fill buffer and in the first loads
   of each prediction's candidates: memory parallelism, not latency, is now the limit.

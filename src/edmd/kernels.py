@@ -112,7 +112,7 @@ CLOCK_SIZE = 16
 RESUM_FACTOR = math.exp(-1.0)
 IDLE_LEAK = 10000
 STALL_SPAN = 1e-12
-# Software prefetching pays once the state outgrows the L2 cache (~110 bytes per disk
+# Software prefetching pays once the state outgrows the L2 cache (~100 bytes per disk
 # against 2-4 MB); below that it is only extra instructions (-3% at N = 256).
 PREFETCH_FROM_N = 32768
 # Events are pipelined: while one is processed, the cache misses of the likely next two
