@@ -15,6 +15,7 @@ function by name: every analysis imports the package, not the engine behind
 from __future__ import annotations
 
 import ast
+import functools
 import json
 from pathlib import Path
 
@@ -30,6 +31,7 @@ def _sources(path: Path) -> list[str]:
     return [path.read_text()]
 
 
+@functools.lru_cache(maxsize=None)  # asked thousands of times while the Snakefile is read
 def _module_file(name: str, package_dir: Path) -> Path | None:
     """The file of module `edmd.a.b` under package_dir, or None."""
     parts = name.split(".")
@@ -65,24 +67,41 @@ def _names_of(node, this: str | None, is_package: bool) -> set[str]:
     return {module} | {f"{module}.{alias.name}" for alias in node.names}
 
 
-def _imports(tree: ast.AST, this: str | None, is_package: bool):
+def _import_nodes(body):
+    """The import statements in a list of statements, at any depth of nested statements
+    (functions, classes, if/try/with/for bodies); expressions are never entered, as no
+    import statement sits in one. Walking only statements is 10x faster than ast.walk."""
+    for node in body:
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            yield node
+            continue
+        for field in ("body", "orelse", "finalbody", "handlers", "cases"):
+            yield from _import_nodes(getattr(node, field, ()))
+
+
+def _imports(tree: ast.Module, this: str | None, is_package: bool):
     """(names imported, {function: names imported inside it}); for a package __init__ the
     imports inside its top-level functions are kept apart."""
     names, lazy = set(), {}
-    functions = [n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef))]
-    inside = set()
-    if is_package:
-        for f in functions:
-            found = set()
-            for node in ast.walk(f):
-                if isinstance(node, (ast.Import, ast.ImportFrom)):
-                    found |= _names_of(node, this, is_package)
-                    inside.add(id(node))
-            lazy[f.name] = found
-    for node in ast.walk(tree):
-        if isinstance(node, (ast.Import, ast.ImportFrom)) and id(node) not in inside:
-            names |= _names_of(node, this, is_package)
+    for node in tree.body:
+        if is_package and isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            lazy[node.name] = set().union(
+                *(_names_of(n, this, is_package) for n in _import_nodes(node.body)))
+        else:
+            names.update(*(_names_of(n, this, is_package) for n in _import_nodes([node])))
     return names, lazy
+
+
+@functools.lru_cache(maxsize=None)
+def _file_imports(path: Path, this: str | None, is_package: bool, stamp: tuple):
+    """_imports of every source of `path`, parsed once per version of the file (`stamp`:
+    mtime and size): the Snakefile asks for the same modules once per rule."""
+    names, lazy = set(), {}
+    for source in _sources(path):
+        found_names, functions = _imports(ast.parse(source), this, is_package)
+        names |= found_names
+        lazy.update(functions)
+    return frozenset(names), lazy
 
 
 def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR) -> list[Path]:
@@ -104,12 +123,12 @@ def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR) -> list[Path]:
             seen.add(item)
             this = _module_name(item, package_dir)
             is_package = item.name == "__init__.py"
-            names = set()
-            for source in _sources(item):
-                found_names, functions = _imports(ast.parse(source), this, is_package)
-                names |= found_names
-                if is_package and this:
-                    lazy[this] = functions
+            stat = item.stat()
+            names, functions = _file_imports(item, this, is_package,
+                                             (stat.st_mtime_ns, stat.st_size))
+            names = set(names)
+            if is_package and this:
+                lazy[this] = functions
         for name in sorted(names):
             targets = []
             module = _module_file(name, package_dir)

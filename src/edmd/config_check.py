@@ -23,6 +23,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import difflib
+import functools
 import math
 from pathlib import Path
 
@@ -65,10 +66,12 @@ def load_schema(schema) -> dict:
         return schema
     import yaml
 
-    return yaml.safe_load(Path(schema).read_text())
+    # libyaml's parser when present: the schema is read on every Snakemake start.
+    return yaml.load(Path(schema).read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
 
 
 # ----------------------------------------------------------------------------- 1. the schema
+@functools.cache  # built once: a sweep checks every one of its points (hundreds) alike
 def _validator_classes():
     """jsonschema's Draft 2020-12 validator, strict about numbers (4.0 is not a seed count,
     nan is not a restitution) and names (a `pattern:` matches the whole string: jsonschema's

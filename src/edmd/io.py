@@ -45,19 +45,35 @@ def write_dataset(group, name: str, data):
     return group.create_dataset(name, data=data, chunks=True, fletcher32=True)
 
 
-def attrs_digest(f) -> str:
-    """SHA-256 over every attribute of the file (name, value), in a fixed order."""
+def attrs_of(obj) -> dict:
+    """Every attribute of one HDF5 object, read once (h5py's `obj.attrs` builds a new
+    manager on each access)."""
+    attrs = obj.attrs
+    return {key: attrs[key] for key in attrs}
+
+
+def attrs_digest(f, root: dict | None = None) -> str:
+    """SHA-256 over every attribute of the file (name, value), in a fixed order: the root's,
+    then each object's in h5py's visit order. `root` is attrs_of(f) when the caller has it.
+    Objects without attributes add nothing, so only those with some are opened (most of
+    a run file's are datasets without any)."""
+    from h5py import h5o
+
     h = hashlib.sha256()
 
-    def add(name, obj):
-        for key in sorted(obj.attrs):
+    def add(name, attrs):
+        for key in sorted(attrs):
             if key != DIGEST_ATTR:
-                value = obj.attrs[key]
+                value = attrs[key]
                 value = value.tolist() if hasattr(value, "tolist") else value
                 h.update(repr((name, key, value)).encode())
 
-    add("/", f)
-    f.visititems(add)
+    add("/", attrs_of(f) if root is None else root)
+    with_attrs = []
+    h5o.visit(f.id, lambda name, info: with_attrs.append(name) if info.num_attrs else None,
+              info=True)
+    for name in with_attrs:
+        add(name.decode(), attrs_of(f[name]))
     return h.hexdigest()
 
 
@@ -254,15 +270,16 @@ def open_run_file(path):
     with f:
         spec_json = None
         try:
-            spec_json = _spec_json_of(f)
-            if not f.attrs.get("complete", False):
+            spec_json = _spec_json_of(f)  # first and alone: the hint survives other damage
+            root = attrs_of(f)
+            if not root.get("complete", False):
                 raise RunFileError(f"{path}: the run did not finish (attribute 'complete' "
                                    f"missing); {regenerate_hint(path, spec_json)}")
-            stored = f.attrs.get(DIGEST_ATTR)
+            stored = root.get(DIGEST_ATTR)
             if stored is None:
                 raise RunFileError(f"{path}: has no checksum of its attributes (written by "
                                    f"an older edmd); {regenerate_hint(path, spec_json)}")
-            if stored != attrs_digest(f):
+            if stored != attrs_digest(f, root):
                 raise RunFileError(f"{path}: damaged (its attributes do not match their "
                                    f"checksum); {regenerate_hint(path)}")
             yield f
