@@ -195,9 +195,10 @@ def test_save_draws_each_file_once_and_keeps_the_tight_box(tmp_path):
     plt.close(fig)
 
 
-def test_pdf_fonts_are_embedded_once_each(tmp_path):
-    """ps.fonttype follows pdf.fonttype (edmd.mplstyle): this matplotlib sizes the PDF's
-    font subsets by it, and otherwise embeds a second copy of a font for its Greek glyphs."""
+def test_pdf_fonts_are_vector_and_searchable(tmp_path):
+    """Every font of a figure PDF is Type 3 (outlines drawn by the PDF itself, as
+    edmd.mplstyle asks, with ps.fonttype equal so matplotlib sizes its subsets alike) and
+    carries a ToUnicode map, so its text can be searched and copied."""
     import re
 
     import matplotlib.pyplot as plt
@@ -207,10 +208,13 @@ def test_pdf_fonts_are_embedded_once_each(tmp_path):
     fig = pdf_figure([dict(paper=_pdf(INFO, 2.0), control=_pdf(CONTROL, 0.0))])
     save(fig, tmp_path / "p.pdf")
     plt.close(fig)
-    assert plt.rcParams["ps.fonttype"] == plt.rcParams["pdf.fonttype"] == 42
-    # One subset tag (ABCDEF+) per embedded copy; the Greek of $\phi$ is in the oblique font.
-    copies = set(re.findall(rb"/BaseFont /([A-Z]{6}\+[\w-]+)", (tmp_path / "p.pdf").read_bytes()))
-    assert len([c for c in copies if c.endswith(b"+DejaVuSans-Oblique")]) == 1
+    assert plt.rcParams["ps.fonttype"] == plt.rcParams["pdf.fonttype"] == 3
+    data = (tmp_path / "p.pdf").read_bytes()
+    fonts = re.findall(rb"/Type /Font\b", data)
+    assert fonts and len(fonts) == data.count(b"/Subtype /Type3") == data.count(b"/ToUnicode")
+    assert b"FontFile2" not in data  # no embedded TrueType program
+    assert set(re.findall(rb"/BaseFont /[A-Z]{6}\+([\w-]+)", data)) >= {b"DejaVuSans",
+                                                                      b"DejaVuSans-Oblique"}
 
 
 def test_no_legend_covers_data_in_any_saved_figure(tmp_path):

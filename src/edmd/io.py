@@ -9,6 +9,7 @@ naming it and the command that regenerates it.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 import os
@@ -145,6 +146,7 @@ class Run:
         return self.initial_positions.shape[0]
 
 
+@functools.cache  # one `git` process per Python process, not one per run
 def git_commit() -> str:
     try:
         here = Path(__file__).resolve().parent

@@ -21,6 +21,7 @@ rule dissipation:
         benchmark_tsv("dissipation")
     conda:
         "../envs/edmd.yaml"
+    priority: PRIORITY["dissipation"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -50,6 +51,7 @@ rule energy_spectrum:
         benchmark_tsv("energy_spectrum")
     conda:
         "../envs/edmd.yaml"
+    priority: PRIORITY["energy_spectrum"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -80,6 +82,7 @@ rule velocity_pdf:
         benchmark_tsv("velocity_pdf")
     conda:
         "../envs/edmd.yaml"
+    priority: PRIORITY["velocity_pdf"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -109,6 +112,7 @@ rule displacement_field:
         benchmark_tsv("displacement_field")
     conda:
         "../envs/edmd.yaml"
+    priority: PRIORITY["displacement_field"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -142,6 +146,7 @@ rule single_disk_spectrum:
         benchmark_tsv("single_disk_spectrum")
     conda:
         "../envs/edmd.yaml"
+    priority: PRIORITY["single_disk_spectrum"]
     resources:
         runtime=30,
         mem_mb=4000,

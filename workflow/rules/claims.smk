@@ -23,6 +23,7 @@ rule claims:
         benchmark_tsv("claims")
     conda:
         "../envs/edmd.yaml"
+    priority: PRIORITY["claims"]
     resources:
         runtime=5,
         mem_mb=1000,

@@ -83,31 +83,34 @@ ANALYSIS_RULES = [
     "single_disk_spectrum",
 ]
 
-# Ordered so that two figure jobs carry equal drawing time (measured: fig4 is the most
-# expensive) and the first needs only the energy stages, so it can start early.
+# In the order their inputs are ready: none (fig1, fig7), the energy series (fig2, fig3),
+# then the displacement, PDF, spectrum and single-disk stages; figS2 needs all of them.
 FIGURE_NAMES = [
     "fig1_box",
     "fig7_billiard",
     "fig2_energy",
-    "fig4_spectrum",
     "fig3_scaled_energy",
-    "fig5_pdf",
     "fig6_displacement",
+    "fig5_pdf",
+    "fig4_spectrum",
     "figS1_lorentzian",
 ]
 
-
-def figure_jobs():
-    """{job name: figures}: FIGURE_NAMES cut into config figure_jobs consecutive, near-equal
-    parts; a job of one figure is named after that figure, others figures_<k>."""
-    n = min(config["figure_jobs"], len(FIGURE_NAMES))
-    size, extra = divmod(len(FIGURE_NAMES), n)
-    jobs, start = {}, 0
-    for k in range(n):
-        names = FIGURE_NAMES[start : start + size + (k < extra)]
-        start += len(names)
-        jobs[names[0] if len(names) == 1 else f"figures_{k + 1}"] = names
-    return jobs
+# Which ready job Snakemake starts first when cores are short (higher first): the
+# simulations gate everything, the energy series (dissipation) gates three analyses and a
+# figure job, the longest analyses start before the short ones, and the figures that read
+# no analysis fill whatever core is idle.
+PRIORITY = {
+    "simulate": 50,
+    "dissipation": 40,
+    "single_disk_spectrum": 30,
+    "displacement_field": 30,
+    "energy_spectrum": 20,
+    "velocity_pdf": 20,
+    "figures": 10,
+    "claims": 10,
+    "figures_without_inputs": 0,
+}
 
 
 # ----------------------------------------------------------------------------- package code

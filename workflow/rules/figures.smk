@@ -60,6 +60,63 @@ FIGURE_PARAMS = {
 }
 
 
+# CPU seconds of each figure on the paper's config (its job's log says "drawn in"), less
+# the first figure's start-up: what the figure jobs are balanced by.
+FIGURE_COST = {
+    "fig1_box": 0.7,
+    "fig7_billiard": 0.5,
+    "fig2_energy": 1.0,
+    "fig3_scaled_energy": 0.6,
+    "fig6_displacement": 1.3,
+    "fig5_pdf": 1.2,
+    "fig4_spectrum": 2.0,
+    "figS1_lorentzian": 1.1,
+    "figS2_rotation": 3.0,
+}
+
+
+def figure_jobs():
+    """{job name: figures}, config figure_jobs jobs. With more than two, the figures that
+    read no analysis (fig1, fig7) form the first job, which runs beside the simulations;
+    the others, in FIGURE_NAMES order (the order their inputs are ready), are cut into
+    consecutive parts of near-equal drawing time (FIGURE_COST), so that each job starts
+    when its stages are done and none is left alone at the end. A job of one figure is
+    named after that figure, others figures_<k>."""
+    n = min(config["figure_jobs"], len(FIGURE_NAMES))
+    parts = []
+    rest = list(FIGURE_NAMES)
+    inputless = [name for name in rest if not FIGURE_INPUTS[name]]
+    if n > 2 and 0 < len(inputless) < len(rest):
+        parts.append(inputless)
+        rest = [name for name in rest if name not in inputless]
+    k = n - len(parts)
+    costs = [FIGURE_COST[name] for name in rest]
+    start, done = 0, 0.0
+    for j in range(k):
+        # Cut where the running cost comes closest to j + 1 shares of the total, leaving
+        # at least one figure for each job still to come.
+        target = sum(costs) * (j + 1) / k
+        stop = start + 1
+        while stop < len(costs) - (k - j - 1) and abs(
+            done + sum(costs[start : stop + 1]) - target
+        ) <= abs(done + sum(costs[start:stop]) - target):
+            stop += 1
+        if j == k - 1:
+            stop = len(costs)
+        parts.append(rest[start:stop])
+        done += sum(costs[start:stop])
+        start = stop
+    return {
+        names[0] if len(names) == 1 else f"figures_{i + 1}": names
+        for i, names in enumerate(parts)
+    }
+
+
+def figure_job_priority(names):
+    reads = any(FIGURE_INPUTS[name] for name in names)
+    return PRIORITY["figures" if reads else "figures_without_inputs"]
+
+
 for job, names in figure_jobs().items():
 
     rule:
@@ -76,6 +133,7 @@ for job, names in figure_jobs().items():
             benchmark_tsv(job)
         conda:
             "../envs/edmd.yaml"
+        priority: figure_job_priority(names)
         resources:
             runtime=10,
             mem_mb=2000,

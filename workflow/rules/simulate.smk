@@ -20,6 +20,7 @@ if config["batches_per_job"] == 1:
             batch=r"seeds\d+-\d+",
         conda:
             "../envs/edmd.yaml"
+        priority: PRIORITY["simulate"]
         resources:
             # Minutes: 10 plus the batch at a pessimistic 2e6 collisions per minute
             # (measured about 1.5e7 for N = 256); scale it per cluster with
@@ -51,6 +52,7 @@ else:
                 benchmark_tsv("simulate", job)
             conda:
                 "../envs/edmd.yaml"
+            priority: PRIORITY["simulate"]
             resources:
                 runtime=simulate_runtime(batches),
                 mem_mb=1000,

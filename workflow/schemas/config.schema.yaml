@@ -30,11 +30,13 @@ properties:
     type: integer
     minimum: 1
     maximum: 8
-    default: 2
+    default: 3
     description: >
-      Jobs (Python processes) that draw the eight figures, each a consecutive share of
-      them. One job per core is fastest locally (a process costs about a second of
-      imports); 8 gives one job per figure, so restyling one figure redraws it alone.
+      Jobs (Python processes) that draw the figures. With three or more, the figures that
+      read no analysis (fig1, fig7) are a job of their own, run beside the simulations;
+      the others are cut, in the order their inputs are ready, into consecutive shares of
+      near-equal drawing time. A process costs about a second of imports; 8 gives one job
+      per figure, so restyling one figure redraws it alone.
 
   readings:
     type: object

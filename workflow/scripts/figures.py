@@ -5,6 +5,8 @@ Each loader reads that figure's analysis files (named inputs "<figure>_<key>") a
 draws several figures: matplotlib, numpy and the script preamble are paid once per job.
 """
 
+import time
+
 from edmd.plots import figure_text, save
 from script_common import as_list, load_npz, redirect_output
 
@@ -143,12 +145,15 @@ def main(snakemake):
         def inputs(key, name=name):
             return as_list(snakemake.input[f"{name}_{key}"])
 
+        start = time.process_time()
         fig = globals()[name](inputs, params)  # imports pyplot with the style's backend
         save(fig, snakemake.params.files[name])
         import matplotlib.pyplot as plt
 
         plt.close(fig)
-        print(f"{name}: drawn; its titles and legends:\n{figure_text(fig)}")
+        # The CPU time is what FIGURE_COST (workflow/rules/figures.smk) balances jobs by.
+        print(f"{name}: drawn in {time.process_time() - start:.2f} CPU s; its titles and "
+              f"legends:\n{figure_text(fig)}")
 
 
 if "snakemake" in globals():

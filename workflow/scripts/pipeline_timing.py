@@ -6,7 +6,8 @@ results/ here is never touched), with the same config files as the calling run:
 - cold: NUMBA_CACHE_DIR is an empty directory and results/ does not exist;
 - warm (repeated): results/ removed again, the numba cache of the cold run kept;
 - noop: everything up to date (Snakemake start-up, DAG, exit alone).
-Every Python process of the nested runs loads a `sitecustomize` hook (PYTHONPATH) that
+The nested runs write Python bytecode (PYTHONDONTWRITEBYTECODE, which some environments set,
+is unset), as a user's Python does. Every Python process of the nested runs loads a `sitecustomize` hook (PYTHONPATH) that
 records its wall time, interpreter start-up, time inside imports and numba compilation;
 the rest of a job process is simulation, analysis or plotting. Fresh-process import times
 of the heavy modules are measured on their own.
@@ -149,6 +150,9 @@ def main(snakemake):
     for configfile in p.configfiles:
         base += ["--configfile", str(Path(configfile).resolve())]
     env0 = dict(os.environ, NUMBA_CACHE_DIR=str(numba_cache))
+    # Python's default, which some environments turn off: compiled modules are kept, as on a
+    # user's machine (without it every job recompiles the package's sources).
+    env0.pop("PYTHONDONTWRITEBYTECODE", None)
     env0.pop("SNAKEMAKE_PROFILE", None)
     rows, processes = [], []
 

@@ -61,15 +61,16 @@ def coarse_grained_field(positions, displacements, box_width, box_height, n_cell
 
 
 def _vorticity_of_grid(ux, uy, dx, dy, periodic=False, boundary="one_sided"):
-    """omega = d(uy)/dx - d(ux)/dy on a cell grid [iy, ix]."""
+    """omega = d(uy)/dx - d(ux)/dy on a cell grid [iy, ix], or on a stack of grids
+    [..., iy, ix] at once (element by element the same arithmetic, so the same bits)."""
     if periodic:
-        duy_dx = (np.roll(uy, -1, axis=1) - np.roll(uy, 1, axis=1)) / (2.0 * dx)
-        dux_dy = (np.roll(ux, -1, axis=0) - np.roll(ux, 1, axis=0)) / (2.0 * dy)
+        duy_dx = (np.roll(uy, -1, axis=-1) - np.roll(uy, 1, axis=-1)) / (2.0 * dx)
+        dux_dy = (np.roll(ux, -1, axis=-2) - np.roll(ux, 1, axis=-2)) / (2.0 * dy)
         return duy_dx - dux_dy
     # Centred differences inside; at the walls numpy's first-order one-sided differences.
-    omega = np.gradient(uy, dx, axis=1) - np.gradient(ux, dy, axis=0)
+    omega = np.gradient(uy, dx, axis=-1) - np.gradient(ux, dy, axis=-2)
     if boundary == "nan":
-        omega[0, :] = omega[-1, :] = omega[:, 0] = omega[:, -1] = np.nan
+        omega[..., 0, :] = omega[..., -1, :] = omega[..., :, 0] = omega[..., :, -1] = np.nan
     elif boundary != "one_sided":
         raise ValueError(f"boundary must be 'one_sided' or 'nan', got {boundary!r}")
     return omega
@@ -133,8 +134,7 @@ def _enstrophy_ratio(positions, displacements, box_width, box_height, nx, ny, pe
     with np.errstate(invalid="ignore", divide="ignore"):
         ux = _cell_sums(flat, u[..., 0], nx * ny).reshape(k, ny, nx) / counts
         uy = _cell_sums(flat, u[..., 1], nx * ny).reshape(k, ny, nx) / counts
-    omega = np.stack([_vorticity_of_grid(a, b, dx, dy, periodic, boundary)
-                      for a, b in zip(ux, uy)])
+    omega = _vorticity_of_grid(ux, uy, dx, dy, periodic, boundary)
     cell_area = dx * dy
     mean_sq = np.array([np.nanmean(w**2) for w in omega])
     return mean_sq * cell_area / np.array([np.mean(np.sum(row**2, axis=1)) for row in u])

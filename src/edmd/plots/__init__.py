@@ -25,25 +25,52 @@ def use_style():
     import matplotlib.pyplot as plt
 
     plt.style.use(STYLE)
+    _keep_parsed_math()
     return plt
+
+
+MATH_CACHE = 2048
+
+
+def _keep_parsed_math():
+    """Let matplotlib keep MATH_CACHE parsed math strings instead of its last 50.
+
+    Every log tick label ($10^{-3}$) is a math string; the nine figures hold about 220
+    distinct ones, so with 50 each draw parsed them again, and parsing was a fifth of the
+    drawing time (docs/performance.md). The cache is private to matplotlib: if its shape
+    changes, this does nothing."""
+    import functools
+
+    from matplotlib import mathtext
+
+    cached = getattr(mathtext.MathTextParser, "_parse_cached", None)
+    info = getattr(cached, "cache_info", None)
+    if info is not None and hasattr(cached, "__wrapped__") and info().maxsize < MATH_CACHE:
+        mathtext.MathTextParser._parse_cached = functools.lru_cache(MATH_CACHE)(
+            cached.__wrapped__)
 
 
 def save(fig, paths):
     """Write `fig` to every path (.pdf or .png), reproducibly byte for byte.
 
     First every legend inside an axes is cleared of the data (`clear_legends`), whatever
-    the data of this run look like.
+    the data of this run look like, and log axes spanning many decades lose their minor
+    ticks (`ticks`).
 
     The figure is laid out and its tight bounding box found once for all files: with
     bbox_inches="tight" every savefig would run the constrained layout and draw twice,
     which cost more than the drawing itself."""
     import matplotlib as mpl
 
+    from .ticks import sparse_log_minor_ticks
+
     paths = [paths] if isinstance(paths, (str, Path)) else paths
+    sparse_log_minor_ticks(fig)
     engine = fig.get_layout_engine()
     bbox = _layout(fig, engine)
-    if clear_legends(fig, engine):
-        bbox = _layout(fig, engine)
+    widened = clear_legends(fig, engine)
+    if widened is not None:
+        bbox = widened
     # Saving without any layout engine: with one (even the "none" placeholder) savefig draws
     # the figure once more; the style's constrained_layout.use would bring one back.
     with mpl.rc_context({"figure.constrained_layout.use": False, "figure.autolayout": False}):
@@ -128,13 +155,14 @@ def clear_legends(fig, engine=None, step: float = 0.06, max_steps: int = 60) -> 
     for a legend in the upper half, down in the lower half), until it covers none.
 
     Fixed legend positions cannot suit every run (a config edit moves the curves); this
-    keeps "no legend over data" true for each. Call it on a laid-out figure (`save` does);
-    after widening, the layout runs again, as tick labels may have changed, and the check
-    repeats. Returns True if any axes was widened (figures with clear legends are left
+    keeps "no legend over data" true for each. Call it on a laid-out figure (`save` does).
+    Widening changes tick labels, and with them the layout: the layout then runs again
+    (`_layout`) and the check repeats, at most three rounds. Returns the tight box of the
+    final layout if any axes was widened, else None (figures with clear legends are left
     exactly as they were)."""
-    renderer = fig.canvas.get_renderer()
-    widened = False
+    bbox = None
     for _ in range(3):
+        renderer = fig.canvas.get_renderer()
         moved = False
         for ax in fig.axes:
             legend = ax.get_legend()
@@ -153,23 +181,19 @@ def clear_legends(fig, engine=None, step: float = 0.06, max_steps: int = 60) -> 
                 moved = True
         if not moved:
             break
-        widened = True
-        if engine is not None:
-            for _ in range(2):
-                engine.execute(fig)
-    return widened
+        bbox = _layout(fig, engine)
+    return bbox
 
 
 def _layout(fig, engine):
-    """Run the layout engine; return what savefig(bbox_inches="tight") would crop to."""
+    """Run the layout engine once; return what savefig(bbox_inches="tight") would crop to.
+
+    One pass: a second changed no figure but Figs. 1, 6, 7 and S2 by a few pixels (in
+    Fig. 7 it pushed the legend onto an axis label), and cost a sixth of the drawing."""
     import matplotlib as mpl
 
-    # Twice, as when each of the two files laid the figure out: where a title is wider than
-    # its axes, one pass of the constrained layout leaves the margins short (Fig. 5's panel
-    # labels then touch their titles).
     if engine is not None:
-        for _ in range(2):
-            engine.execute(fig)
+        engine.execute(fig)
     return fig.get_tightbbox().padded(mpl.rcParams["savefig.pad_inches"])
 
 
@@ -220,6 +244,6 @@ def figure_text(fig) -> str:
 
 
 def panel_label(ax, letter: str):
-    """(a), (b), ... just outside the top-left corner, clear of the data."""
-    ax.text(-0.01, 1.01, f"({letter})", transform=ax.transAxes, va="bottom", ha="right",
-            fontweight="bold")
+    """(a), (b), ... just outside the top-left corner, clear of the data. Regular weight:
+    a bold label was the only bold text, and its font an extra embedding in every PDF."""
+    ax.text(-0.01, 1.01, f"({letter})", transform=ax.transAxes, va="bottom", ha="right")
