@@ -19,9 +19,9 @@ rule dissipation:
         f"{LOGS}/analyse/dissipation.log",
     benchmark:
         benchmark_tsv("dissipation")
+    priority: PRIORITY["dissipation"]
     conda:
         "../envs/edmd.yaml"
-    priority: PRIORITY["dissipation"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -49,9 +49,9 @@ rule energy_spectrum:
         f"{LOGS}/analyse/energy_spectrum.log",
     benchmark:
         benchmark_tsv("energy_spectrum")
+    priority: PRIORITY["energy_spectrum"]
     conda:
         "../envs/edmd.yaml"
-    priority: PRIORITY["energy_spectrum"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -80,9 +80,9 @@ rule velocity_pdf:
         f"{LOGS}/analyse/velocity_pdf.log",
     benchmark:
         benchmark_tsv("velocity_pdf")
+    priority: PRIORITY["velocity_pdf"]
     conda:
         "../envs/edmd.yaml"
-    priority: PRIORITY["velocity_pdf"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -110,9 +110,9 @@ rule displacement_field:
         f"{LOGS}/analyse/displacement_field.log",
     benchmark:
         benchmark_tsv("displacement_field")
+    priority: PRIORITY["displacement_field"]
     conda:
         "../envs/edmd.yaml"
-    priority: PRIORITY["displacement_field"]
     resources:
         runtime=30,
         mem_mb=4000,
@@ -144,9 +144,9 @@ rule single_disk_spectrum:
         f"{LOGS}/analyse/single_disk_spectrum.log",
     benchmark:
         benchmark_tsv("single_disk_spectrum")
+    priority: PRIORITY["single_disk_spectrum"]
     conda:
         "../envs/edmd.yaml"
-    priority: PRIORITY["single_disk_spectrum"]
     resources:
         runtime=30,
         mem_mb=4000,

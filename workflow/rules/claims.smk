@@ -21,9 +21,9 @@ rule claims:
         f"{LOGS}/claims.log",
     benchmark:
         benchmark_tsv("claims")
+    priority: PRIORITY["claims"]
     conda:
         "../envs/edmd.yaml"
-    priority: PRIORITY["claims"]
     resources:
         runtime=5,
         mem_mb=1000,

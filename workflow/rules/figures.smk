@@ -1,7 +1,7 @@
 # Figures are drawn by config figure_jobs jobs (one Python process each, a rule figures_<k>
-# per job; a job of one figure is named after it). Measured: the imports, the preamble and
-# matplotlib's first draw cost a second per process, a figure 0.5-1.7 s, so one job per core
-# is fastest locally; figure_jobs: 8 gives one job per figure (a restyled figure then reruns
+# per job; a job of one figure is named after it; `figure_jobs` below says how they are cut).
+# A process costs about a second of imports and matplotlib's first draw, a figure 0.5-3 CPU s
+# (FIGURE_COST); figure_jobs: 8 gives one job per figure (a restyled figure then reruns
 # alone). Each figure still has one function in src/edmd/plots/ and one PDF + PNG pair.
 
 # What each figure reads (named inputs <figure>_<key> of its job) and its params.
@@ -131,9 +131,9 @@ for job, names in figure_jobs().items():
             f"{LOGS}/figures/{job}.log",
         benchmark:
             benchmark_tsv(job)
+        priority: figure_job_priority(names)
         conda:
             "../envs/edmd.yaml"
-        priority: figure_job_priority(names)
         resources:
             runtime=10,
             mem_mb=2000,

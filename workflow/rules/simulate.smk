@@ -18,9 +18,9 @@ if config["batches_per_job"] == 1:
         wildcard_constraints:
             scene="[A-Za-z][A-Za-z0-9_]*",
             batch=r"seeds\d+-\d+",
+        priority: PRIORITY["simulate"]
         conda:
             "../envs/edmd.yaml"
-        priority: PRIORITY["simulate"]
         resources:
             # Minutes: 10 plus the batch at a pessimistic 2e6 collisions per minute
             # (measured about 1.5e7 for N = 256); scale it per cluster with
@@ -50,9 +50,9 @@ else:
                 f"{LOGS}/simulate/{job}.log",
             benchmark:
                 benchmark_tsv("simulate", job)
+            priority: PRIORITY["simulate"]
             conda:
                 "../envs/edmd.yaml"
-            priority: PRIORITY["simulate"]
             resources:
                 runtime=simulate_runtime(batches),
                 mem_mb=1000,
