@@ -70,6 +70,45 @@ def test_batches_per_job_runs_several_batches_in_one_job(tmp_path):
     assert len(jobs) == -(-batches // 5) and set(jobs.values()) == {"1"}
 
 
+def _figure_jobs(dry_run_text):
+    """{figure job: (its figures, its inputs)} from a dry run's job listing."""
+    jobs, rule = {}, None
+    for line in dry_run_text.splitlines():
+        m = re.match(r"^(?:local)?rule (\w+):", line)
+        if m:
+            rule = m.group(1)
+            continue
+        key, _, value = line.strip().partition(": ")
+        if rule and (rule.startswith("figures_") or rule.startswith("fig")) and key in (
+                "input", "output"):
+            entry = jobs.setdefault(rule, [set(), set()])
+            paths = {p.strip() for p in value.split(",")}
+            if key == "output":
+                entry[0].update(Path(p).stem for p in paths if p.startswith("results/figures/"))
+            else:
+                entry[1].update(p for p in paths if p.startswith("results/"))
+    return jobs
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 5, 8])
+def test_figure_jobs_draw_every_figure_once(tmp_path, n):
+    # figure_jobs n: n jobs, each figure in exactly one; from three on, fig1 and fig7
+    # (which read no analysis) are a job of their own that can run beside the simulations.
+    config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
+    config["figure_jobs"] = n
+    path = tmp_path / "figures.yaml"
+    path.write_text(yaml.safe_dump(config))
+    result = snakemake("-n", "--forceall", "--configfile", str(path))
+    assert result.returncode == 0, result.stderr
+    jobs = _figure_jobs(result.stdout)
+    drawn = [name for figures, _ in jobs.values() for name in figures]
+    assert len(jobs) == n and sorted(drawn) == sorted(FIGURES)
+    if n >= 3:
+        alone = [(figures, inputs) for figures, inputs in jobs.values()
+                 if "fig1_box" in figures]
+        assert alone == [({"fig1_box", "fig7_billiard"}, set())]
+
+
 def test_a_bad_config_is_rejected_with_the_key_named(tmp_path):
     config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
     config["scenes"]["paper_tight"]["tangential_restitution"] = 1.5
