@@ -67,7 +67,8 @@ def load_schema(schema) -> dict:
     import yaml
 
     # libyaml's parser when present: the schema is read on every Snakemake start.
-    return yaml.load(Path(schema).read_text(), Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(Path(schema).read_text(), Loader=loader)
 
 
 # ----------------------------------------------------------------------------- 1. the schema

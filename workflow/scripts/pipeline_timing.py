@@ -6,11 +6,11 @@ results/ here is never touched), with the same config files as the calling run:
 - cold: NUMBA_CACHE_DIR is an empty directory and results/ does not exist;
 - warm (repeated): results/ removed again, the numba cache of the cold run kept;
 - noop: everything up to date (Snakemake start-up, DAG, exit alone).
-The nested runs write Python bytecode (PYTHONDONTWRITEBYTECODE, which some environments set,
-is unset), as a user's Python does. Every Python process of the nested runs loads a `sitecustomize` hook (PYTHONPATH) that
-records its wall time, interpreter start-up, time inside imports and numba compilation;
-the rest of a job process is simulation, analysis or plotting. Fresh-process import times
-of the heavy modules are measured on their own.
+The nested runs write Python bytecode (PYTHONDONTWRITEBYTECODE, which some environments
+set, is unset), as a user's Python does. Every Python process of the nested runs loads a
+`sitecustomize` hook (PYTHONPATH) that records its wall time, interpreter start-up, time
+inside imports and numba compilation; the rest of a job process is simulation, analysis or
+plotting. Fresh-process import times of the heavy modules are measured on their own.
 
 Writes pipeline.csv (phase, quantity, value, unit, note) and pipeline_processes.csv (one row
 per process of the nested runs).
