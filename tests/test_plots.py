@@ -254,18 +254,27 @@ def test_a_legend_over_data_is_cleared_by_widening_the_axes(tmp_path, loc):
 
 
 def _label_title_clashes(fig):
-    """Panel labels "(a)", "(b)", ... whose box overlaps a title of any axes."""
+    """Panel labels "(a)", "(b)", ... whose box overlaps a title or a tick label of any
+    axes."""
     import re
 
     renderer = fig.canvas.get_renderer()
     labels = [t for ax in fig.axes for t in ax.texts if re.fullmatch(r"\([a-l]\)", t.get_text())]
-    titles = [t for ax in fig.axes for t in (ax.title, ax._left_title, ax._right_title)
+    others = [t for ax in fig.axes for t in (ax.title, ax._left_title, ax._right_title)
               if t.get_text()]
-    return [label.get_text() for label in labels for title in titles
-            if label.get_window_extent(renderer).overlaps(title.get_window_extent(renderer))]
+    for ax in fig.axes:
+        for axis in (ax.xaxis, ax.yaxis):
+            lo, hi = sorted(axis.get_view_interval())
+            span = 1e-9 * (hi - lo)
+            others += [tick.label1 for tick, at in zip(axis.get_major_ticks(),
+                                                       axis.get_majorticklocs())
+                       if lo - span <= at <= hi + span and tick.label1.get_visible()
+                       and tick.label1.get_text()]
+    return [label.get_text() for label in labels for other in others
+            if label.get_window_extent(renderer).overlaps(other.get_window_extent(renderer))]
 
 
-def test_no_panel_label_collides_with_a_title(tmp_path):
+def test_no_panel_label_collides_with_a_title_or_tick_label(tmp_path):
     import matplotlib.pyplot as plt
 
     from edmd.plots.benchmarks import estimator_figure

@@ -244,6 +244,14 @@ def figure_text(fig) -> str:
 
 
 def panel_label(ax, letter: str):
-    """(a), (b), ... just outside the top-left corner, clear of the data. Regular weight:
-    a bold label was the only bold text, and its font an extra embedding in every PDF."""
-    ax.text(-0.01, 1.01, f"({letter})", transform=ax.transAxes, va="bottom", ha="right")
+    """(a), (b), ... just outside the top-left corner, clear of the data, and raised by a
+    tick label's size so a tick label at the top of the axis (Fig. 3's 2.5, or a 10^k with
+    its superscript) stays clear of it.
+    Regular weight: a bold label was the only bold text, and its font an extra one in
+    every PDF."""
+    import matplotlib as mpl
+
+    raise_pt = mpl.font_manager.FontProperties(
+        size=mpl.rcParams["ytick.labelsize"]).get_size_in_points()
+    ax.annotate(f"({letter})", xy=(0, 1), xycoords="axes fraction",
+                xytext=(-2, 1 + raise_pt), textcoords="offset points", va="bottom", ha="right")
