@@ -90,20 +90,27 @@ def _figure_jobs(dry_run_text):
     return jobs
 
 
-@pytest.mark.parametrize("n", [1, 2, 3, 5, 8])
-def test_figure_jobs_draw_every_figure_once(tmp_path, n):
-    # figure_jobs n: n jobs, each figure in exactly one; from three on, fig1 and fig7
-    # (which read no analysis) are a job of their own that can run beside the simulations.
+@pytest.mark.parametrize("n, rotating", [(1, True), (2, True), (3, True), (5, True),
+                                         (8, True), (3, False), (8, False)])
+def test_figure_jobs_draw_every_figure_once(tmp_path, n, rotating):
+    # figure_jobs n: n jobs, each figure in exactly one (without rotating scenes, eight
+    # figures: 8 is one job per figure); from three on, fig1 and fig7 (which read no
+    # analysis) are a job of their own that can run beside the simulations.
     config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
     config["figure_jobs"] = n
+    if not rotating:  # an empty list: config/config.yaml, merged beneath, names scenes
+        for reading in config["readings"].values():
+            reading["rotating"] = []
     path = tmp_path / "figures.yaml"
     path.write_text(yaml.safe_dump(config))
     result = snakemake("-n", "--forceall", "--configfile", str(path))
     assert result.returncode == 0, result.stderr
     jobs = _figure_jobs(result.stdout)
     drawn = [name for figures, _ in jobs.values() for name in figures]
-    assert len(jobs) == n and sorted(drawn) == sorted(FIGURES)
-    if n >= 3:
+    expected = FIGURES if rotating else [f for f in FIGURES if f != "figS2_rotation"]
+    assert len(jobs) == n and sorted(drawn) == sorted(expected)
+    assert all(figures for figures, _ in jobs.values())
+    if 3 <= n < len(expected):
         alone = [(figures, inputs) for figures, inputs in jobs.values()
                  if "fig1_box" in figures]
         assert alone == [({"fig1_box", "fig7_billiard"}, set())]

@@ -76,36 +76,31 @@ FIGURE_COST = {
 
 
 def figure_jobs():
-    """{job name: figures}, config figure_jobs jobs. With more than two, the figures that
-    read no analysis (fig1, fig7) form the first job, which runs beside the simulations;
+    """{job name: figures}, config figure_jobs jobs. With more than two (and fewer than
+    one per figure), the figures that read no analysis (fig1, fig7) form the first job, which runs beside the simulations;
     the others, in FIGURE_NAMES order (the order their inputs are ready), are cut into
     consecutive parts of near-equal drawing time (FIGURE_COST), so that each job starts
     when its stages are done and none is left alone at the end. A job of one figure is
     named after that figure, others figures_<k>."""
     n = min(config["figure_jobs"], len(FIGURE_NAMES))
-    parts = []
-    rest = list(FIGURE_NAMES)
-    inputless = [name for name in rest if not FIGURE_INPUTS[name]]
-    if n > 2 and 0 < len(inputless) < len(rest):
+    inputless = [name for name in FIGURE_NAMES if not FIGURE_INPUTS[name]]
+    parts, rest = [], list(FIGURE_NAMES)
+    if inputless and 2 < n <= len(rest) - len(inputless) + 1:
         parts.append(inputless)
         rest = [name for name in rest if name not in inputless]
     k = n - len(parts)
-    costs = [FIGURE_COST[name] for name in rest]
-    start, done = 0, 0.0
-    for j in range(k):
-        # Cut where the running cost comes closest to j + 1 shares of the total, leaving
-        # at least one figure for each job still to come.
-        target = sum(costs) * (j + 1) / k
-        stop = start + 1
-        while stop < len(costs) - (k - j - 1) and abs(
-            done + sum(costs[start : stop + 1]) - target
-        ) <= abs(done + sum(costs[start:stop]) - target):
-            stop += 1
-        if j == k - 1:
-            stop = len(costs)
-        parts.append(rest[start:stop])
-        done += sum(costs[start:stop])
-        start = stop
+    cost = [0.0]  # cost[i]: drawing time of rest[:i]
+    for name in rest:
+        cost.append(cost[-1] + FIGURE_COST[name])
+    # Cut j of k - 1 where the cost comes closest to j shares of the total (the later cut on
+    # a tie), leaving at least one figure to every job.
+    cuts = [0]
+    for j in range(1, k):
+        share = cost[-1] * j / k
+        allowed = range(cuts[-1] + 1, len(rest) - (k - j) + 1)
+        cuts.append(min(allowed, key=lambda c: (abs(cost[c] - share), -c)))
+    cuts.append(len(rest))
+    parts += [rest[a:b] for a, b in zip(cuts, cuts[1:])]
     return {
         names[0] if len(names) == 1 else f"figures_{i + 1}": names
         for i, names in enumerate(parts)
