@@ -253,7 +253,7 @@ def test_a_legend_over_data_is_cleared_by_widening_the_axes(tmp_path, loc):
     plt.close(fig)
 
 
-def _label_title_clashes(fig):
+def _panel_label_clashes(fig):
     """Panel labels "(a)", "(b)", ... whose box overlaps a title or a tick label of any
     axes."""
     import re
@@ -290,5 +290,5 @@ def test_no_panel_label_collides_with_a_title_or_tick_label(tmp_path):
     figures["estimators"] = estimator_figure(rows, 10240, 10)
     for name, fig in figures.items():
         save(fig, tmp_path / f"{name}.png")
-        assert not _label_title_clashes(fig), name
+        assert not _panel_label_clashes(fig), name
         plt.close(fig)

@@ -250,8 +250,8 @@ def panel_label(ax, letter: str):
     Regular weight: a bold label was the only bold text, and its font an extra one in
     every PDF."""
     import matplotlib as mpl
+    from matplotlib.font_manager import FontProperties
 
-    raise_pt = mpl.font_manager.FontProperties(
-        size=mpl.rcParams["ytick.labelsize"]).get_size_in_points()
+    raise_pt = FontProperties(size=mpl.rcParams["ytick.labelsize"]).get_size_in_points()
     ax.annotate(f"({letter})", xy=(0, 1), xycoords="axes fraction",
                 xytext=(-2, 1 + raise_pt), textcoords="offset points", va="bottom", ha="right")
