@@ -174,6 +174,35 @@ def test_saved_figures_are_byte_identical(tmp_path):
     assert blobs[0] == blobs[1]
 
 
+def test_math_parsed_once_for_all_renderers_and_files_unchanged(tmp_path):
+    """The layout pass and the PNG of a figure share each parse (same dpi), the PDF parses
+    at its own; the files are byte for byte those of matplotlib's own per-renderer cache."""
+    import matplotlib.pyplot as plt
+    from matplotlib import mathtext
+
+    from edmd.plots import use_style
+    from edmd.plots.spectrum import spectrum_figure
+
+    use_style()
+    shared = mathtext.MathTextParser._parse_cached
+    cache = shared.shared_cache
+    blobs = []
+    for cached in (shared, shared.replaced):
+        mathtext.MathTextParser._parse_cached = cached
+        cache.clear()
+        fig = spectrum_figure({"paper_tight": _spectrum(np.random.default_rng(3))})
+        fig.axes[0].set_title(r"$\tilde E_{once}$")
+        paths = [tmp_path / "s.pdf", tmp_path / "s.png"]
+        save(fig, paths)
+        plt.close(fig)
+        blobs.append([p.read_bytes() for p in paths])
+        if cached is shared:
+            keys = [key for key in cache if key[1] == r"$\tilde E_{once}$"]
+            assert sorted(key[2] for key in keys) == [72, plt.rcParams["savefig.dpi"]]
+    mathtext.MathTextParser._parse_cached = shared
+    assert blobs[0] == blobs[1]
+
+
 def test_save_draws_each_file_once_and_keeps_the_tight_box(tmp_path):
     """bbox_inches="tight" or a layout engine left on would draw every file twice."""
     import matplotlib.pyplot as plt

@@ -24,30 +24,11 @@ def use_style():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from .mathtext_cache import share_parsed_math
+
     plt.style.use(STYLE)
-    _keep_parsed_math()
+    share_parsed_math()
     return plt
-
-
-MATH_CACHE = 2048
-
-
-def _keep_parsed_math():
-    """Let matplotlib keep MATH_CACHE parsed math strings instead of its last 50.
-
-    Every log tick label ($10^{-3}$) is a math string; the nine figures hold about 220
-    distinct ones, so with 50 each draw parsed them again, and parsing was a fifth of the
-    drawing time (docs/performance.md). The cache is private to matplotlib: if its shape
-    changes, this does nothing."""
-    import functools
-
-    from matplotlib import mathtext
-
-    cached = getattr(mathtext.MathTextParser, "_parse_cached", None)
-    info = getattr(cached, "cache_info", None)
-    if info is not None and hasattr(cached, "__wrapped__") and info().maxsize < MATH_CACHE:
-        mathtext.MathTextParser._parse_cached = functools.lru_cache(MATH_CACHE)(
-            cached.__wrapped__)
 
 
 def save(fig, paths):
