@@ -661,3 +661,71 @@ def test_the_single_disk_protocol_recovers_the_time_of_an_exponential_memory():
     assert d["tau_acf"] == pytest.approx(tau, rel=0.1)
     assert d["tau"] == pytest.approx(np.sqrt(rho) * dt / (1 - rho), rel=0.15)
     assert d["slow_weight"] < 0.1
+
+
+# The spectrum's nulls, computed run by run with all repeats at once, equal the row-by-row
+# definition bit for bit (the random stream included).
+def _synthetic_log_E(rng, runs=3, transient=40, collisions=2560, stride=2, extra=14):
+    """log E every `stride` collisions, a little longer than transient + collisions, so the
+    drift null has a trailing partial window."""
+    entries = (transient + collisions) // stride + 1 + extra
+    steps = -1e-3 * stride + 2e-3 * rng.normal(size=(runs, entries - 1))
+    log_E = np.concatenate([np.zeros((runs, 1)), np.cumsum(steps, axis=1)], axis=1)
+    eps = -(log_E[:, -1] - log_E[:, transient // stride]) / (entries * stride - transient)
+    return log_E, eps
+
+
+def _reference_nulls(log_E, eps, transient, stride, collisions, sample_every, window,
+                     null_repeats, null_windows, rng):
+    """The definition: one surrogate row at a time, from the public functions."""
+    start, every = transient // stride, sample_every // stride
+    length, dt = collisions // sample_every, float(sample_every)
+
+    def null(make):
+        rows = [make(row[start:]) for row in log_E for _ in range(null_repeats)]
+        segs = np.concatenate([
+            spectra.scaled_energy_segments(r, e, every, length, stride=stride)
+            for r, e in zip(rows, np.repeat(eps, null_repeats))])
+        return spectra.power_spectrum(segs, dt=dt, window=window)[1:]
+
+    drift_window = collisions // null_windows // stride
+    return (null(lambda r: spectra.shuffled_increment_null(r, rng))
+            + null(lambda r: spectra.windowed_shuffled_increment_null(r, drift_window, rng)))
+
+
+def test_protocol_nulls_equal_the_row_by_row_definition():
+    log_E, eps = _synthetic_log_E(np.random.default_rng(3))
+    args = (40, 2, 2560, 10, "hann")
+    null_repeats, null_windows = 4, 3  # drift window 426 steps: 1294 steps = 3 x 426 + 16
+    rng_new, rng_ref = np.random.default_rng(7), np.random.default_rng(7)
+    s = spectra.energy_spectrum_protocol(log_E, eps, *args, 6, null_repeats, null_windows,
+                                         rng_new)
+    ref = _reference_nulls(log_E, eps, *args, null_repeats, null_windows, rng_ref)
+    for key, want in zip(("null_power", "null_power_err", "drift_null_power",
+                          "drift_null_power_err"), ref):
+        assert s[key].dtype == want.dtype and np.array_equal(s[key], want), key
+    assert rng_new.bit_generator.state == rng_ref.bit_generator.state
+    assert (log_E.shape[1] - 1 - 40 // 2) % (2560 // null_windows // 2) != 0  # partial window
+
+
+def test_scaled_energy_samples_equal_scaled_energy_segments_row_by_row():
+    rng = np.random.default_rng(5)
+    log_E = np.cumsum(-1e-3 + 1e-2 * rng.normal(size=(6, 2049)), axis=1)
+    eps = 1e-3 * (1 + rng.random(6))
+    got = spectra._scaled_energy_samples(log_E, eps, 4, 500, stride=3)
+    want = np.concatenate([spectra.scaled_energy_segments(r, e, 4, 500, stride=3)
+                           for r, e in zip(log_E, eps)])
+    assert np.array_equal(got, want)
+    one = spectra._scaled_energy_samples(log_E, eps[0], 4, 500, stride=3)  # one eps for all
+    assert np.array_equal(one, np.concatenate([
+        spectra.scaled_energy_segments(r, eps[0], 4, 500, stride=3) for r in log_E]))
+
+
+def test_windowed_null_is_one_permutation_per_window_in_order():
+    log_E = np.cumsum(np.random.default_rng(1).normal(size=1001))
+    a, b = np.random.default_rng(2), np.random.default_rng(2)
+    got = spectra.windowed_shuffled_increment_null(log_E, 300, a)
+    steps = np.diff(log_E)
+    out = np.concatenate([b.permutation(steps[i:i + 300]) for i in range(0, 1000, 300)])
+    assert np.array_equal(got, log_E[0] + np.concatenate(([0.0], np.cumsum(out))))
+    assert a.bit_generator.state == b.bit_generator.state

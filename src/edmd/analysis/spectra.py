@@ -169,10 +169,16 @@ def windowed_shuffled_increment_null(log_E, window: int, rng):
     window = int(window)
     if window < 1:
         raise ValueError(f"window must be >= 1, got {window}")
+    return log_E[0] + np.concatenate(([0.0], np.cumsum(_shuffle_within(steps, window, rng))))
+
+
+def _shuffle_within(steps, window: int, rng):
+    """`steps` [n] permuted within consecutive windows of `window` (the last may be shorter):
+    one rng.permutation per window, in order."""
     out = np.empty_like(steps)
     for a in range(0, steps.size, window):
         out[a : a + window] = rng.permutation(steps[a : a + window])
-    return log_E[0] + np.concatenate(([0.0], np.cumsum(out)))
+    return out
 
 
 # ----------------------------------------------------------------------------- the protocol
@@ -210,6 +216,21 @@ def scaled_energy_segments(log_E, eps: float, every: int, length: int, n_segment
     return sample_series(tilde, every, length, n_segments)
 
 
+def _scaled_energy_samples(log_E, eps, every: int, length: int, stride: int = 1):
+    """`scaled_energy_segments(row, eps, every, length, stride=stride)` (n0 = 0, one segment)
+    of every row of log_E [rows, entries], as one array [rows, length]; eps is one rate for
+    all rows or one per row [rows].
+
+    scaled.scaled_energy (normalise="mean") on all rows at once, operation for operation
+    (scaled.py takes one series), so each row is bit for bit the same: the steps are
+    elementwise, and the max and the mean are along the contiguous last axis, where numpy
+    sums each row pairwise exactly as a 1-D array. Only the sampled points are divided."""
+    n = stride * np.arange(log_E.shape[1], dtype=float)
+    log_tilde = log_E + np.reshape(eps, (-1, 1)) * n
+    shifted = np.exp(log_tilde - log_tilde.max(axis=1, keepdims=True))  # <= 1: no overflow
+    return shifted[:, ::every][:, :length] / shifted.mean(axis=1, keepdims=True)
+
+
 def energy_spectrum_protocol(log_E, eps, transient: int, stride: int, collisions: int,
                              sample_every: int, window: str, fit_bins: int, null_repeats: int,
                              null_windows: int, rng) -> dict:
@@ -236,17 +257,28 @@ def energy_spectrum_protocol(log_E, eps, transient: int, stride: int, collisions
         for row, e in zip(log_E, eps)])
     f, P, P_err = power_spectrum(segments, dt=dt, window=window)
 
-    def null_spectrum(make_null):
-        rows = [make_null(row[start:]) for row in log_E for _ in range(null_repeats)]
-        segs = np.concatenate([
-            scaled_energy_segments(row, e, every, length, stride=stride)
-            for row, e in zip(rows, np.repeat(eps, null_repeats))])
-        return power_spectrum(segs, dt=dt, window=window)[1:]
+    def null_spectrum(shuffle):
+        # shuffled_increment_null / windowed_shuffled_increment_null of every run null_repeats
+        # times, and scaled_energy_segments of each surrogate (n0 = 0): run by run, the rng
+        # called as by that row-by-row definition (same calls, order and sizes), the scaled
+        # energy of the run's null_repeats rows at once. The data's segments above have as
+        # many entries per run: they already checked that the sampling fits.
+        segs = []
+        for row, e in zip(log_E[:, start:], eps):
+            steps = np.diff(row)
+            walks = np.empty((null_repeats, row.size))  # row[0] + [0, cumsum(shuffled)]
+            walks[:, 0] = 0.0
+            for walk in walks:
+                np.cumsum(shuffle(steps), out=walk[1:])
+            walks += row[0]
+            segs.append(_scaled_energy_samples(walks, e, every, length, stride))
+        return power_spectrum(np.concatenate(segs), dt=dt, window=window)[1:]
 
-    P_null, P_null_err = null_spectrum(lambda row: shuffled_increment_null(row, rng))
+    P_null, P_null_err = null_spectrum(rng.permutation)
     drift_window = collisions // null_windows // stride
-    P_drift, P_drift_err = null_spectrum(
-        lambda row: windowed_shuffled_increment_null(row, drift_window, rng))
+    if drift_window < 1:  # as windowed_shuffled_increment_null
+        raise ValueError(f"window must be >= 1, got {drift_window}")
+    P_drift, P_drift_err = null_spectrum(lambda steps: _shuffle_within(steps, drift_window, rng))
     fmin, fmax = fit_band(f, dt)
     slope, slope_err = spectrum_slope(f, P, dt, fit_bins, P_err=P_err)
     null_slope, null_slope_err = spectrum_slope(f, P_null, dt, fit_bins, P_err=P_null_err)
