@@ -94,8 +94,8 @@ def _figure_jobs(dry_run_text):
                                          (8, True), (3, False), (8, False)])
 def test_figure_jobs_draw_every_figure_once(tmp_path, n, rotating):
     # figure_jobs n: n jobs, each figure in exactly one (without rotating scenes, eight
-    # figures: 8 is one job per figure); from three on, fig1 and fig7 (which read no
-    # analysis) are a job of their own that can run beside the simulations.
+    # figures: 8 is one job per figure); from two on, fig1 and fig7 (which read no
+    # analysis) are a job of their own that can run beside the analyses.
     config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
     config["figure_jobs"] = n
     if not rotating:  # an empty list: config/config.yaml, merged beneath, names scenes
@@ -110,7 +110,7 @@ def test_figure_jobs_draw_every_figure_once(tmp_path, n, rotating):
     expected = FIGURES if rotating else [f for f in FIGURES if f != "figS2_rotation"]
     assert len(jobs) == n and sorted(drawn) == sorted(expected)
     assert all(figures for figures, _ in jobs.values())
-    if 3 <= n < len(expected):
+    if 2 <= n < len(expected):
         alone = [(figures, inputs) for figures, inputs in jobs.values()
                  if "fig1_box" in figures]
         assert alone == [({"fig1_box", "fig7_billiard"}, set())]

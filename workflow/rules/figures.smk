@@ -1,8 +1,9 @@
 # Figures are drawn by config figure_jobs jobs (one Python process each, a rule figures_<k>
-# per job; a job of one figure is named after it; `figure_jobs` below says how they are cut).
-# A process costs about a second of imports and matplotlib's first draw, a figure 0.5-3 CPU s
-# (FIGURE_COST); figure_jobs: 8 gives one job per figure (a restyled figure then reruns
-# alone). Each figure still has one function in src/edmd/plots/ and one PDF + PNG pair.
+# per job; a job of one figure is named after it; `figure_jobs` below says how they are cut),
+# each on up to config threads_per_job cores (forked workers, edmd.workers). A process costs
+# about a second of imports and matplotlib's first draw, a figure 0.5-3 CPU s (FIGURE_COST);
+# figure_jobs: 8 gives one job per figure (a restyled figure then reruns alone). Each figure
+# still has one function in src/edmd/plots/ and one PDF + PNG pair.
 
 # What each figure reads (named inputs <figure>_<key> of its job) and its params.
 FIGURE_INPUTS = {
@@ -76,16 +77,16 @@ FIGURE_COST = {
 
 
 def figure_jobs():
-    """{job name: figures}, config figure_jobs jobs. With more than two (and fewer than
-    one per figure), the figures that read no analysis (fig1, fig7) form the first job, which runs beside the simulations;
-    the others, in FIGURE_NAMES order (the order their inputs are ready), are cut into
+    """{job name: figures}, config figure_jobs jobs. With two or more (and fewer than one
+    per figure), the figures that read no analysis (fig1, fig7) form the first job, which
+    runs on one core beside the analyses; the others, in FIGURE_NAMES order (the order their inputs are ready), are cut into
     consecutive parts of near-equal drawing time (FIGURE_COST), so that each job starts
     when its stages are done and none is left alone at the end. A job of one figure is
     named after that figure, others figures_<k>."""
     n = min(config["figure_jobs"], len(FIGURE_NAMES))
     inputless = [name for name in FIGURE_NAMES if not FIGURE_INPUTS[name]]
     parts, rest = [], list(FIGURE_NAMES)
-    if inputless and 2 < n <= len(rest) - len(inputless) + 1:
+    if inputless and 1 < n <= len(rest) - len(inputless) + 1:
         parts.append(inputless)
         rest = [name for name in rest if name not in inputless]
     k = n - len(parts)
@@ -105,6 +106,14 @@ def figure_jobs():
         names[0] if len(names) == 1 else f"figures_{i + 1}": names
         for i, names in enumerate(parts)
     }
+
+
+def figure_job_threads(names):
+    """Cores of a figure job: one per figure up to threads_per_job; one for the job of the
+    figures that read no analysis, which fills a core the analyses leave idle."""
+    if not any(FIGURE_INPUTS[name] for name in names):
+        return 1
+    return min(config["threads_per_job"], len(names))
 
 
 def figure_job_priority(names):
@@ -127,6 +136,7 @@ for job, names in figure_jobs().items():
         benchmark:
             benchmark_tsv(job)
         priority: figure_job_priority(names)
+        threads: figure_job_threads(names)
         conda:
             "../envs/edmd.yaml"
         resources:
@@ -135,5 +145,6 @@ for job, names in figure_jobs().items():
         params:
             figures={name: FIGURE_PARAMS[name] for name in names},
             files={name: figure_files(name) for name in names},
+            costs={name: FIGURE_COST[name] for name in names},
         script:
             "../scripts/figures.py"

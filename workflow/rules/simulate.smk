@@ -2,7 +2,8 @@
 # batches_per_job: 1 gives one job per batch, rule `simulate` (the cluster layout: with
 # seeds_per_job: 1 an ensemble fans out, one job per seed). Larger values run several batches,
 # across scenes in config order, one after another in one job, rules simulate_1, simulate_2,
-# ...: a local rebuild pays the imports and the JIT once per job, not once per batch.
+# ...: a local rebuild pays the imports and the JIT once per job, not once per batch. A job
+# runs its seeds on config threads_per_job cores (forked workers, edmd.workers).
 
 if config["batches_per_job"] == 1:
 
@@ -19,6 +20,7 @@ if config["batches_per_job"] == 1:
             scene="[A-Za-z][A-Za-z0-9_]*",
             batch=r"seeds\d+-\d+",
         priority: PRIORITY["simulate"]
+        threads: config["threads_per_job"]
         conda:
             "../envs/edmd.yaml"
         resources:
@@ -51,6 +53,7 @@ else:
             benchmark:
                 benchmark_tsv("simulate", job)
             priority: PRIORITY["simulate"]
+            threads: config["threads_per_job"]
             conda:
                 "../envs/edmd.yaml"
             resources:

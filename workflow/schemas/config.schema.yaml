@@ -20,23 +20,35 @@ properties:
   batches_per_job:
     type: integer
     minimum: 1
-    default: 6
+    default: 12
     description: >
-      Seed batches (of seeds_per_job seeds of one scene) simulated one after another in
-      one job, across scenes in config order. Each job pays about a second of imports;
-      1 (with seeds_per_job 1) gives one job per seed for a cluster.
+      Seed batches (of seeds_per_job seeds of one scene) simulated in one job, across
+      scenes in config order, on threads_per_job cores. Each job pays about a second of
+      imports and numba start; 1 (with seeds_per_job 1) gives one job per seed for a
+      cluster.
+
+  threads_per_job:
+    type: integer
+    minimum: 1
+    maximum: 64
+    default: 2
+    description: >
+      Cores of a simulation job and of a figure job: its seeds (figures) are run by that
+      many worker processes forked from the job's process, which share its imports. Jobs
+      get at most the --cores of the run.
 
   figure_jobs:
     type: integer
     minimum: 1
     maximum: 8
-    default: 3
+    default: 2
     description: >
-      Jobs (Python processes) that draw the figures. With three or more, the figures that
-      read no analysis (fig1, fig7) are a job of their own, run beside the simulations;
-      the others are cut, in the order their inputs are ready, into consecutive shares of
-      near-equal drawing time. A process costs about a second of imports; 8 gives one job
-      per figure, so restyling one figure redraws it alone.
+      Jobs (Python processes) that draw the figures. With two or more, the figures that
+      read no analysis (fig1, fig7) are a job of their own, run on one core beside the
+      analyses; the others are cut, in the order their inputs are ready, into consecutive
+      shares of near-equal drawing time, each drawn on threads_per_job cores. A process
+      costs about a second of imports; 8 gives one job per figure, so restyling one figure
+      redraws it alone.
 
   readings:
     type: object

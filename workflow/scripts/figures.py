@@ -2,12 +2,14 @@
 
 Each loader reads that figure's analysis files (named inputs "<figure>_<key>") and its params
 (params.figures[<figure>]) and returns the Figure from its function in edmd.plots. One process
-draws several figures: matplotlib, numpy and the script preamble are paid once per job.
+draws several figures: matplotlib, numpy and the script preamble are paid once per job, also
+when the job's threads draw them in forked workers (edmd.workers).
 """
 
 import time
 
 from edmd.plots import figure_text, save
+from edmd.workers import run_tasks
 from script_common import as_list, load_npz, redirect_output
 
 
@@ -139,21 +141,28 @@ def figS2_rotation(inputs, p):
     return rotation_figure(rows)
 
 
+def draw(name):
+    """Draw one figure of the job and save its files; return what its log says."""
+    def inputs(key):
+        return as_list(snakemake.input[f"{name}_{key}"])
+
+    start = time.process_time()
+    fig = globals()[name](inputs, snakemake.params.figures[name])  # imports pyplot, styled
+    save(fig, snakemake.params.files[name])
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)
+    # The CPU time is what FIGURE_COST (workflow/rules/figures.smk) balances jobs by.
+    return (f"{name}: drawn in {time.process_time() - start:.2f} CPU s; its titles and "
+            f"legends:\n{figure_text(fig)}")
+
+
 def main(snakemake):
     redirect_output(snakemake)
-    for name, params in snakemake.params.figures.items():
-        def inputs(key, name=name):
-            return as_list(snakemake.input[f"{name}_{key}"])
-
-        start = time.process_time()
-        fig = globals()[name](inputs, params)  # imports pyplot with the style's backend
-        save(fig, snakemake.params.files[name])
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
-        # The CPU time is what FIGURE_COST (workflow/rules/figures.smk) balances jobs by.
-        print(f"{name}: drawn in {time.process_time() - start:.2f} CPU s; its titles and "
-              f"legends:\n{figure_text(fig)}")
+    names = list(snakemake.params.figures)
+    # On the job's threads: forked workers share the imports, the longest figure first.
+    for text in run_tasks(draw, names, snakemake.threads, cost=snakemake.params.costs.get):
+        print(text)
 
 
 if "snakemake" in globals():

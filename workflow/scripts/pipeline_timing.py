@@ -9,8 +9,9 @@ results/ here is never touched), with the same config files as the calling run:
 The nested runs write Python bytecode (PYTHONDONTWRITEBYTECODE, which some environments
 set, is unset), as a user's Python does. Every Python process of the nested runs loads a
 `sitecustomize` hook (PYTHONPATH) that records its wall time, interpreter start-up, time
-inside imports and numba compilation; the rest of a job process is simulation, analysis or
-plotting. Fresh-process import times of the heavy modules are measured on their own.
+inside imports and numba compilation, and its CPU time with that of the workers it forked
+(edmd.workers); the rest of a job process is simulation, analysis or plotting. Fresh-process
+import times of the heavy modules are measured on their own.
 
 Writes pipeline.csv (phase, quantity, value, unit, note) and pipeline_processes.csv (one row
 per process of the nested runs).
@@ -78,7 +79,8 @@ if _log:
         jit = listener.duration if listener and listener.done else 0.0
         record = dict(argv=sys.argv[:3], pid=os.getpid(), ppid=os.getppid(),
                       startup=_startup, wall=_startup + time.perf_counter() - _t0,
-                      imports=_state["imports"], jit=jit, cpu=time.process_time())
+                      imports=_state["imports"], jit=jit, cpu=time.process_time(),
+                      children_cpu=sum(os.times()[2:4]))
         with open(_log, "a") as f:
             f.write(json.dumps(record) + "\n")
 
@@ -190,6 +192,8 @@ def main(snakemake):
         sums = {}
         for r in records:
             name = kind(r["argv"])
+            if category(name) != "snakemake":  # a job's forked workers (edmd.workers)
+                r["cpu"] = r.get("cpu", 0.0) + r.get("children_cpu", 0.0)
             rest = r["wall"] - r["startup"] - r["imports"] - r["jit"]
             processes.append(dict(phase=phase, process=name, category=category(name),
                                   wall=round(r["wall"], 4), startup=round(r["startup"], 4),

@@ -1,5 +1,5 @@
 """Simulate the seed batches of one job (rule simulate or simulate_<k>): one folder per batch,
-one run file per seed (docs/run-file.md)."""
+one run file per seed (docs/run-file.md), on the job's threads (edmd.workers)."""
 
 import os
 import time
@@ -8,18 +8,29 @@ from edmd import simulate
 from edmd.model import RunSpec
 from edmd.outputs import exit_on_sigterm
 from edmd.runner import Progress
+from edmd.workers import run_tasks
 
-exit_on_sigterm()  # a cancelled job removes its .part file and locks like Ctrl-C
-with open(snakemake.log[0], "w") as log:
+
+def run_seed(task):
+    """One seed of one batch; its progress and time go to the job's log."""
+    # Checked once, by simulate (the config was checked as a whole before).
+    spec = RunSpec(**{**task["spec"], "seed": task["seed"]})
+    label = f"{task['folder']} seed {task['seed']}: "
+    start = time.perf_counter()
+    # Output checked and locked before the run; a finished temporary file renamed into
+    # place: no truncated run files.
+    simulate(spec, out=task["path"], progress=Progress(spec.collisions, label, LOG))
+    print(f"seed {task['seed']}: {spec.collisions} collisions in "
+          f"{time.perf_counter() - start:.2f} s -> {task['path']}", file=LOG)
+
+
+exit_on_sigterm()  # a cancelled job removes its .part files and locks like Ctrl-C
+with open(snakemake.log[0], "w", buffering=1) as LOG:  # line by line: workers share it
+    tasks = []
     for folder, batch in zip(snakemake.output, snakemake.params.batches):
         os.makedirs(folder, exist_ok=True)
-        for seed, path in zip(batch["seeds"], batch["files"]):
-            # Checked once, by simulate (the config was checked as a whole before).
-            spec = RunSpec(**{**batch["spec"], "seed": seed})
-            start = time.perf_counter()
-            # Output checked and locked before the run; a finished temporary file renamed
-            # into place: no truncated run files.
-            simulate(spec, out=path,
-                     progress=Progress(spec.collisions, f"{folder} seed {seed}: ", log))
-            print(f"seed {seed}: {spec.collisions} collisions in "
-                  f"{time.perf_counter() - start:.2f} s -> {path}", file=log, flush=True)
+        tasks += [dict(spec=batch["spec"], seed=seed, path=path, folder=folder)
+                  for seed, path in zip(batch["seeds"], batch["files"])]
+    # The shortest run first, here: the workers inherit the kernels it loaded.
+    run_tasks(run_seed, tasks, snakemake.threads,
+              cost=lambda task: task["spec"]["collisions"], warm_up=True)
