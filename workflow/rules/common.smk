@@ -243,6 +243,11 @@ def simulate_batch(scene, batch):
     )
 
 
+def seeds_of(batches):
+    """Seeds simulated by a job of these (scene, batch) pairs."""
+    return sum(len(simulate_batch(scene, batch)["seeds"]) for scene, batch in batches)
+
+
 def simulate_runtime(batches):
     """Minutes: 10 plus the batches at a pessimistic 2e6 collisions per minute (measured
     about 1.5e7 for N = 256)."""

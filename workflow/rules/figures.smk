@@ -136,9 +136,9 @@ for job, names in figure_jobs().items():
         benchmark:
             benchmark_tsv(job)
         priority: figure_job_priority(names)
-        threads: figure_job_threads(names)
         conda:
             "../envs/edmd.yaml"
+        threads: figure_job_threads(names)
         resources:
             runtime=10,
             mem_mb=2000,

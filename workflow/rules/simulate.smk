@@ -3,7 +3,8 @@
 # seeds_per_job: 1 an ensemble fans out, one job per seed). Larger values run several batches,
 # across scenes in config order, one after another in one job, rules simulate_1, simulate_2,
 # ...: a local rebuild pays the imports and the JIT once per job, not once per batch. A job
-# runs its seeds on config threads_per_job cores (forked workers, edmd.workers).
+# runs its seeds on config threads_per_job cores (forked workers, edmd.workers), at most one
+# per seed: a job of one seed (the cluster layout) asks for one core.
 
 if config["batches_per_job"] == 1:
 
@@ -20,9 +21,9 @@ if config["batches_per_job"] == 1:
             scene="[A-Za-z][A-Za-z0-9_]*",
             batch=r"seeds\d+-\d+",
         priority: PRIORITY["simulate"]
-        threads: config["threads_per_job"]
         conda:
             "../envs/edmd.yaml"
+        threads: min(config["threads_per_job"], config["seeds_per_job"])
         resources:
             # Minutes: 10 plus the batch at a pessimistic 2e6 collisions per minute
             # (measured about 1.5e7 for N = 256); scale it per cluster with
@@ -53,9 +54,9 @@ else:
             benchmark:
                 benchmark_tsv("simulate", job)
             priority: PRIORITY["simulate"]
-            threads: config["threads_per_job"]
             conda:
                 "../envs/edmd.yaml"
+            threads: min(config["threads_per_job"], seeds_of(batches))
             resources:
                 runtime=simulate_runtime(batches),
                 mem_mb=1000,
