@@ -33,6 +33,18 @@ def _cells(n_cells) -> tuple[int, int]:
     return int(nx), int(ny)
 
 
+def _grid_cells(p, box_width, box_height, nx, ny, periodic=False):
+    """Cell index iy * nx + ix [N] of every position p [N, 2] and the disks per cell
+    [ny, nx]: the cells of coarse_grained_field (wrapped when `periodic`, else clipped)."""
+    x, y = p[:, 0], p[:, 1]
+    if periodic:
+        x, y = np.mod(x, box_width), np.mod(y, box_height)
+    dx, dy = box_width / nx, box_height / ny
+    flat = (np.clip((y / dy).astype(int), 0, ny - 1) * nx
+            + np.clip((x / dx).astype(int), 0, nx - 1))
+    return flat, np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
+
+
 def coarse_grained_field(positions, displacements, box_width, box_height, n_cells, periodic=False):
     """Mean displacement per grid cell (nx x ny cells; n_cells an int or (nx, ny)).
 
@@ -45,13 +57,7 @@ def coarse_grained_field(positions, displacements, box_width, box_height, n_cell
     p = np.asarray(positions, dtype=float)
     u = np.asarray(displacements, dtype=float)
     dx, dy = box_width / nx, box_height / ny
-    x, y = p[:, 0], p[:, 1]
-    if periodic:
-        x, y = np.mod(x, box_width), np.mod(y, box_height)
-    ix = np.clip((x / dx).astype(int), 0, nx - 1)
-    iy = np.clip((y / dy).astype(int), 0, ny - 1)
-    flat = iy * nx + ix
-    counts = np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
+    flat, counts = _grid_cells(p, box_width, box_height, nx, ny, periodic)
     with np.errstate(invalid="ignore", divide="ignore"):
         ux = np.bincount(flat, u[:, 0], nx * ny).reshape(ny, nx) / counts
         uy = np.bincount(flat, u[:, 1], nx * ny).reshape(ny, nx) / counts
@@ -96,12 +102,18 @@ def coarse_grained_vorticity(
 
 
 def _permutations(rng, n, n_shuffles):
-    """`n_shuffles` permutations of range(n) as rows [n_shuffles, n], drawn one by one (the
-    same random stream as a loop calling rng.permutation(n))."""
-    out = np.empty((n_shuffles, n), dtype=np.intp)
-    for k in range(n_shuffles):
-        out[k] = rng.permutation(n)
-    return out
+    """`n_shuffles` permutations of range(n) as rows [n_shuffles, n]: the same random
+    stream as a loop calling rng.permutation(n), since Generator.permuted shuffles row after
+    row with the same Fisher-Yates draws as rng.permutation (one call instead of K)."""
+    out = np.tile(np.arange(n, dtype=np.intp), (n_shuffles, 1))
+    return rng.permuted(out, axis=1, out=out)
+
+
+def _with_shuffles(rng, n, n_shuffles):
+    """Rows [1 + n_shuffles, n] of disk indices: the identity, then `_permutations`. The
+    fields u[rows[k]] are the field and its shuffles, so one pass over them gives a
+    statistic (row 0) and its null (rows 1:)."""
+    return np.vstack([np.arange(n, dtype=np.intp), _permutations(rng, n, n_shuffles)])
 
 
 def _cell_sums(flat, weights, n_bins):
@@ -116,28 +128,34 @@ def _cell_sums(flat, weights, n_bins):
     return np.bincount(idx, w.reshape(-1), rows * n_bins).reshape(w.shape[:-1] + (n_bins,))
 
 
-def _enstrophy_ratio(positions, displacements, box_width, box_height, nx, ny, periodic, boundary):
-    """Enstrophy ratio of displacements [N, 2] (a float) or of a stack [K, N, 2] ([K])."""
-    u = np.asarray(displacements, dtype=float)
-    if u.ndim == 2:
-        return _enstrophy_ratio(positions, u[None], box_width, box_height, nx, ny, periodic,
-                                boundary)[0]
-    p = np.asarray(positions, dtype=float)
-    x, y = p[:, 0], p[:, 1]
-    if periodic:
-        x, y = np.mod(x, box_width), np.mod(y, box_height)
-    dx, dy = box_width / nx, box_height / ny
-    flat = (np.clip((y / dy).astype(int), 0, ny - 1) * nx
-            + np.clip((x / dx).astype(int), 0, nx - 1))
-    counts = np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
-    k = u.shape[0]
+def _rows(a):
+    """a [K, ...] as C-contiguous rows [K, M]. A reduction along axis 1 of these runs numpy's
+    pairwise sum over each row as over that row alone, so it has the bits of the row-by-row
+    reduction; on a strided or F-ordered array (ell[:, ok] is one) numpy adds across rows
+    instead, in another order."""
+    a = np.ascontiguousarray(a)
+    return a.reshape(len(a), -1)
+
+
+def _cell_means(p, u, rows, box_width, box_height, nx, ny, periodic):
+    """Cell means ux, uy [K, ny, nx] (C order) of the fields u[rows[k]] (displacements
+    u [N, 2], rows [K, N] of disk indices), and the disks per cell [ny, nx]."""
+    flat, counts = _grid_cells(p, box_width, box_height, nx, ny, periodic)
+    shape = (len(rows), ny, nx)
     with np.errstate(invalid="ignore", divide="ignore"):
-        ux = _cell_sums(flat, u[..., 0], nx * ny).reshape(k, ny, nx) / counts
-        uy = _cell_sums(flat, u[..., 1], nx * ny).reshape(k, ny, nx) / counts
+        ux = _cell_sums(flat, np.take(u[:, 0], rows), nx * ny).reshape(shape) / counts
+        uy = _cell_sums(flat, np.take(u[:, 1], rows), nx * ny).reshape(shape) / counts
+    return ux, uy, counts
+
+
+def _enstrophy_ratio(p, u, rows, box_width, box_height, nx, ny, periodic, boundary):
+    """Enstrophy ratio [K] of the fields u[rows[k]] (u [N, 2], rows [K, N] of disk indices)."""
+    dx, dy = box_width / nx, box_height / ny
+    ux, uy, _ = _cell_means(p, u, rows, box_width, box_height, nx, ny, periodic)
     omega = _vorticity_of_grid(ux, uy, dx, dy, periodic, boundary)
-    cell_area = dx * dy
-    mean_sq = np.array([np.nanmean(w**2) for w in omega])
-    return mean_sq * cell_area / np.array([np.mean(np.sum(row**2, axis=1)) for row in u])
+    mean_sq = np.nanmean(_rows(omega**2), axis=1)
+    # |Delta x_i|^2 per disk, then permuted: the numbers each permuted field would give.
+    return mean_sq * (dx * dy) / np.mean(_rows(np.sum(u**2, axis=1)[rows]), axis=1)
 
 
 def eddy_strength(
@@ -167,9 +185,9 @@ def eddy_strength(
     nx, ny = _cells(n_cells)
     p = np.asarray(positions, dtype=float)
     u = np.asarray(displacements, dtype=float)
-    args = (box_width, box_height, nx, ny, periodic, boundary)
-    strength = _enstrophy_ratio(p, u, *args)
-    null = _enstrophy_ratio(p, u[_permutations(rng, len(u), n_shuffles)], *args)
+    ratios = _enstrophy_ratio(p, u, _with_shuffles(rng, len(u), n_shuffles), box_width,
+                              box_height, nx, ny, periodic, boundary)
+    strength, null = ratios[0], ratios[1:]
     null_mean, null_std = float(null.mean()), float(null.std(ddof=1))
     return {
         "strength": float(strength),
@@ -253,20 +271,12 @@ def coherence_null(positions, displacements, box_width, box_height, n_cells, rng
     nx, ny = _cells(n_cells)
     p = np.asarray(positions, dtype=float)
     u = np.asarray(displacements, dtype=float)
-    value = coherence(p, u, box_width, box_height, (nx, ny), periodic)
-    shuffled = u[_permutations(rng, len(u), n_shuffles)]  # [K, N, 2]
-    x, y = p[:, 0], p[:, 1]
-    if periodic:
-        x, y = np.mod(x, box_width), np.mod(y, box_height)
-    flat = (np.clip((y / (box_height / ny)).astype(int), 0, ny - 1) * nx
-            + np.clip((x / (box_width / nx)).astype(int), 0, nx - 1))
-    counts = np.bincount(flat, minlength=nx * ny).reshape(ny, nx)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ux = _cell_sums(flat, shuffled[..., 0], nx * ny).reshape(-1, ny, nx) / counts
-        uy = _cell_sums(flat, shuffled[..., 1], nx * ny).reshape(-1, ny, nx) / counts
-    null = np.array([np.nansum(counts * (a**2 + b**2)) / np.sum(s**2)
-                     for a, b, s in zip(ux, uy, shuffled)])
-    return _null_summary(value, null)
+    rows = _with_shuffles(rng, len(u), n_shuffles)  # the field, then its shuffles
+    ux, uy, counts = _cell_means(p, u, rows, box_width, box_height, nx, ny, periodic)
+    # `coherence` of every field (axis-1 sums over C-contiguous rows: see _rows).
+    q = (np.nansum(_rows(counts * (ux**2 + uy**2)), axis=1)
+         / np.sum(_rows(np.take(u**2, rows, axis=0)), axis=1))
+    return _null_summary(q[0], q[1:])
 
 
 def _null_summary(value, null):
@@ -292,13 +302,11 @@ def _scale_levels(box_width, box_height, levels):
     return grids
 
 
-def _rotation_per_level(p, u, box_width, box_height, grids):
-    """For each grid: mean over sub-boxes of m_b l_b^2, l_b the normalised angular momentum.
-
-    u [N, 2] gives [levels]; a stack of displacement fields u [K, N, 2] gives [K, levels]."""
-    u = np.asarray(u, dtype=float)
-    if u.ndim == 2:
-        return _rotation_per_level(p, u[None], box_width, box_height, grids)[0]
+def _rotation_per_level(p, u, rows, box_width, box_height, grids):
+    """For each grid: mean over sub-boxes of m_b l_b^2, l_b the normalised angular momentum,
+    of the fields u[rows[k]] (u [N, 2], rows [K, N] of disk indices): [K, levels]."""
+    ux, uy = np.take(u[:, 0], rows), np.take(u[:, 1], rows)  # [K, N] each
+    speed = np.hypot(u[:, 0], u[:, 1])[rows]  # |Delta x_i| per disk, then permuted
     out = []
     for nx, ny in grids:
         ix = np.clip((p[:, 0] * nx / box_width).astype(int), 0, nx - 1)
@@ -309,13 +317,12 @@ def _rotation_per_level(p, u, box_width, box_height, grids):
         cx = np.bincount(b, p[:, 0], nx * ny) / np.maximum(m, 1)
         cy = np.bincount(b, p[:, 1], nx * ny) / np.maximum(m, 1)
         rx, ry = p[:, 0] - cx[b], p[:, 1] - cy[b]
-        ang = _cell_sums(b, rx * u[..., 1] - ry * u[..., 0], nx * ny)
-        norm = _cell_sums(b, np.hypot(rx, ry) * np.hypot(u[..., 0], u[..., 1]), nx * ny)
+        ang = _cell_sums(b, rx * uy - ry * ux, nx * ny)
+        norm = _cell_sums(b, np.hypot(rx, ry) * speed, nx * ny)
         with np.errstate(invalid="ignore", divide="ignore"):
             ell = ang / norm
-        # Row by row: a reduction along axis 1 of a 2D array may add in another order.
-        out.append([np.mean(row) for row in m[ok] * ell[:, ok] ** 2])
-    return np.ascontiguousarray(np.array(out).T)  # [K, levels], C order as a stack of rows
+        out.append(np.mean(_rows(m[ok] * ell[:, ok] ** 2), axis=1))  # see _rows
+    return np.stack(out, axis=1)  # [K, levels], C order as a stack of rows
 
 
 def vortex_number(positions, displacements, box_width, box_height, rng, n_shuffles=100,
@@ -344,9 +351,9 @@ def vortex_number(positions, displacements, box_width, box_height, rng, n_shuffl
     p = np.asarray(positions, dtype=float)
     u = np.asarray(displacements, dtype=float)
     grids = _scale_levels(box_width, box_height, levels)
-    lam = _rotation_per_level(p, u, box_width, box_height, grids)
-    null_lam = _rotation_per_level(p, u[_permutations(rng, len(u), n_shuffles)], box_width,
-                                   box_height, grids)
+    lam = _rotation_per_level(p, u, _with_shuffles(rng, len(u), n_shuffles), box_width,
+                              box_height, grids)
+    lam, null_lam = lam[0], lam[1:]  # the field, then its shuffles
     scale = null_lam.mean(axis=0)
     ratios = lam / scale
     null = (null_lam / scale).max(axis=1)
