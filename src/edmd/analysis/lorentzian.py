@@ -119,8 +119,26 @@ def _exp_decay_fit(lags, c):
     return -1.0 / slope, np.exp(intercept)
 
 
+def _exp_decay_taus(lags, rows) -> np.ndarray:
+    """The tau of `_exp_decay_fit` (np.polyfit of log C on lags) for each row, bit for bit.
+
+    polyfit's scaled Vandermonde matrix is the same for every row, so it is built once; the
+    solve stays one lstsq per row, since a 2-D right-hand side goes through other LAPACK/BLAS
+    paths and changes the last bits (so would a closed-form line fit).
+    """
+    lhs = np.vander(np.asarray(lags, dtype=float), 2)
+    scale = np.sqrt((lhs * lhs).sum(axis=0))
+    lhs /= scale
+    rcond = len(lhs) * np.finfo(float).eps
+    slopes = np.array([np.linalg.lstsq(lhs, np.log(row), rcond)[0][0] for row in rows])
+    return -1.0 / (slopes / scale[0])
+
+
+_C_MIN = 0.1  # autocorrelation_time's default c_min
+
+
 def autocorrelation_time(
-    v, dt: float = 1.0, c_min: float = 0.1, max_lag: int | None = None
+    v, dt: float = 1.0, c_min: float = _C_MIN, max_lag: int | None = None
 ) -> dict:
     """tau from C(k) = amplitude * exp(-k dt / tau), a line fit of log C over C > c_min.
 
@@ -131,6 +149,11 @@ def autocorrelation_time(
     correlated). Returns dict: tau, tau_err, amplitude, n_lags, lags, acf (series mean).
     """
     lags, c = autocorrelation(v, max_lag=max_lag)
+    return _autocorrelation_time(lags, c, dt, c_min)
+
+
+def _autocorrelation_time(lags, c, dt: float = 1.0, c_min: float = _C_MIN) -> dict:
+    """`autocorrelation_time` from the `autocorrelation` (lags, C) of the series."""
     mean_c = c.mean(axis=0)
     low = np.nonzero(mean_c < c_min)[0]
     k_end = int(low[0]) if low.size else lags.size
@@ -140,7 +163,8 @@ def autocorrelation_time(
     tau, amplitude = _exp_decay_fit(fit_lags, mean_c[:k_end])
     if c.shape[0] > 1:
         rows = c[:, :k_end]
-        taus = [_exp_decay_fit(fit_lags, row)[0] for row in rows if np.all(row > 0)]
+        positive = np.all(rows > 0, axis=1)  # log C needs C > 0 at every fitted lag
+        taus = _exp_decay_taus(fit_lags, [row for row, ok in zip(rows, positive) if ok])
         tau_err = np.std(taus, ddof=1) / np.sqrt(len(taus)) if len(taus) > 1 else np.nan
     else:
         (slope, _), cov = np.polyfit(fit_lags, np.log(mean_c[:k_end]), 1, cov=True)
@@ -197,6 +221,24 @@ def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
     }
 
 
+def _two_timescale_per_run(lags, c, runs, dts, segment: int) -> list:
+    """`two_timescale_fit` of each run's series-averaged autocorrelation, up to 4 segments.
+
+    (lags, c): `autocorrelation` of all runs' series side by side, run after run. The FFTs
+    are per series and all runs have the same length, so a run's block of rows (first
+    4 segments of lags) is what autocorrelation(run) would return, in the same memory
+    layout (a series' lags strided, one series next to the other), so its mean over the
+    series adds in the same order too: one transform of all series does for every run.
+    """
+    fits, start = [], 0
+    for u, dt in zip(runs, dts):
+        n_lags = min(len(u) // 4, int(4 * segment)) + 1
+        c_run = c[start : start + u.shape[1], :n_lags]
+        start += u.shape[1]
+        fits.append(two_timescale_fit(lags[:n_lags] * dt, c_run.mean(axis=0)))
+    return fits
+
+
 def single_disk_protocol(traces, eps, energy, transient: int, segment: int) -> dict:
     """Fig. S1 for the runs of one scene: single-disk spectra and their Lorentzian fits.
 
@@ -215,26 +257,28 @@ def single_disk_protocol(traces, eps, energy, transient: int, segment: int) -> d
     from .scaled import energy_normalised_velocities, scaled_velocities
     from .spectra import fit_band
 
-    raw, normalised, two_per_run = [], [], []
+    raw, normalised, run_dts = [], [], []
     for k, (run, e) in enumerate(zip(traces, eps)):
         n_col, velocities, log_unit = run["n_col"], run["velocities"], run["log_velocity_unit"]
         keep = n_col >= transient
-        v = scaled_velocities(velocities[keep], log_unit[keep], n_col[keep], e)[..., 0]
+        v_x = velocities[keep][..., 0]  # the rescalings act per element: v_y is not needed
+        v = scaled_velocities(v_x, log_unit[keep], n_col[keep], e)
         raw.append(v / np.sqrt(np.mean(v**2, axis=0, keepdims=True)))
         # log E at the trace times (exact for stride 1; E is constant when e = r = 1).
         log_E = np.interp(n_col[keep], energy["n_col"], energy["log_E"][k])
-        u = energy_normalised_velocities(velocities[keep], log_unit[keep], log_E,
-                                         run["n_disks"])[..., 0]
+        u = energy_normalised_velocities(v_x, log_unit[keep], log_E, run["n_disks"])
         normalised.append(u)
         dt = float(n_col[1] - n_col[0])
-        lags, c = autocorrelation(u, max_lag=min(len(u) // 4, int(4 * segment)))
-        two_per_run.append(two_timescale_fit(lags * dt, c.mean(axis=0)))
+        run_dts.append(dt)
     arrays, row = {}, dict(runs=len(raw), series=sum(x.shape[1] for x in raw), dt=dt)
     for name, series in (("", normalised), ("_raw", raw)):
         v = np.concatenate(series, axis=1)  # every disk of every run is one series
         f, P, P_err = velocity_spectrum(v, dt=dt, segment_length=segment)
         fit = fit_lorentzian(f, P, fmax=fit_band(f, dt)[1])
-        acf = autocorrelation_time(v, dt=dt)
+        lags, c = autocorrelation(v)
+        acf = _autocorrelation_time(lags, c, dt=dt)
+        if name == "":  # u_x: each run's two-exponential fit, from the same transform
+            two_per_run = _two_timescale_per_run(lags, c, series, run_dts, segment)
         arrays.update({f"f{name}": f, f"power{name}": P, f"power_err{name}": P_err,
                        f"tau{name}": fit["tau"], f"tau_err{name}": fit["tau_err"],
                        f"A{name}": fit["A"], f"tau_acf{name}": acf["tau"],
