@@ -97,19 +97,19 @@ FIGURE_NAMES = [
 ]
 
 # Which ready job Snakemake starts first when cores are short (higher first): the
-# simulations gate everything, the energy series (dissipation) gates three analyses and a
-# figure job, the longest analyses start before the short ones, and the figures that read
-# no analysis fill whatever core is idle.
+# simulations gate everything, the energy series (dissipation) gates three analyses, the
+# longest single-core jobs start before the short ones (the figures that read no analysis
+# among them), so that all are done when the figures, which take every core, can start.
 PRIORITY = {
     "simulate": 50,
     "dissipation": 40,
     "single_disk_spectrum": 30,
     "displacement_field": 30,
+    "figures_without_inputs": 25,
     "energy_spectrum": 20,
     "velocity_pdf": 20,
+    "claims": 15,
     "figures": 10,
-    "claims": 10,
-    "figures_without_inputs": 0,
 }
 
 

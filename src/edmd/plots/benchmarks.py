@@ -52,7 +52,7 @@ def estimator_figure(rows, paper_length: int, paper_runs: int):
                 ax.loglog([p["cpu_s"]], [p[f"{key}_err"]], "*", color="C1", ms=9, zorder=5,
                           label=f"paper: {paper_runs} x {paper_length}")
                 ax.set_title(f"{info['reading']}: {label}\npaper protocol "
-                             f"{p[key]:.4g} $\\pm$ {p[f'{key}_err']:.2g}", fontsize=7.5)
+                             f"{p[key]:.4g} ± {p[f'{key}_err']:.2g}", fontsize=7.5)
             if a == len(readings) - 1:
                 ax.set_xlabel("engine CPU s per estimate (k runs)")
             if b == 0:
@@ -96,7 +96,7 @@ def accuracy_figure(summary, runs, records):
     ax.set_ylabel(r"max$_i$ |$\Delta x_i$| (disk radii)")
     text = "\n".join(
         f"{s['reading']}: horizon {s['horizon_median']:.0f} (median), "
-        f"$\\lambda$ = {s['lyapunov']:.2e} $\\pm$ {s['lyapunov_err']:.0e}/coll."
+        f"$\\lambda$ = {s['lyapunov']:.2e} ± {s['lyapunov_err']:.0e}/coll."
         for s in summary)
     ax.text(0.98, 0.03, text, transform=ax.transAxes, ha="right", va="bottom", fontsize=5.5)
     # Below the figure: inside (a), the curves and the threshold line leave no free corner.

@@ -47,7 +47,7 @@ def displacement_figure(rows):
             # One short line each: a line wider than the axes would run over the panel label.
             title = (f"{describe(d['info'])}\nseed {int(d['seed'])}, $n$ = {int(d['n_start'])}"
                      f"-{int(d['n_end'])}\neddy number $R$ = "
-                     + (f"{float(d['vortex_mean']):.0f} $\\pm$ {float(d['vortex_err']):.0f}"
+                     + (f"{float(d['vortex_mean']):.0f} ± {float(d['vortex_err']):.0f}"
                         if "vortex_mean" in d else "n/a")
                      + (f" (null {float(d['vortex_null_mean']):.1f})"
                         if "vortex_null_mean" in d else ""))
@@ -59,5 +59,5 @@ def displacement_figure(rows):
                  "colour: coarse-grained vorticity; $R$: normalised angular momentum of the "
                  f"displacements at the best of {int(d['levels'])} scales\nover that of "
                  "shuffled displacements "
-                 "(mean $\\pm$ s.e. over seeds; no eddies: $R$ = null)")
+                 "(mean ± s.e. over seeds; no eddies: $R$ = null)")
     return fig

@@ -76,7 +76,7 @@ def scaled_energy_figure(series):
         spread = float(tilde.std(axis=1).mean())
         ax.axhline(1.0, color="C1", lw=1.0, label=r"$\langle \tilde E \rangle$")
         ax.axhspan(1 - spread, 1 + spread, color="C1", alpha=0.12, lw=0,
-                   label=f"$\\pm$ rms fluctuation ({100 * spread:.0f}% of the mean)")
+                   label=f"± rms fluctuation ({100 * spread:.0f}% of the mean)")
         ax.set_xlim(n[0], n[-1])
         ax.set_ylim(bottom=0)
         ax.set_xlabel("$n_{col}$")

@@ -22,7 +22,7 @@ def lorentzian_figure(rows):
                       label=f"e = {s['info']['e']:g} ({int(s['series'])} disk traces{slow})")
             tau = float(s["tau"])
             ax.loglog(f, float(s["A"]) / (1 + (2 * np.pi * f * tau) ** 2), "--", color=colour,
-                      lw=1.2, label=f"Lorentzian, $\\tau$ = {tau:.0f} $\\pm$ "
+                      lw=1.2, label=f"Lorentzian, $\\tau$ = {tau:.0f} ± "
                                     f"{float(s['tau_err']):.0f} collisions")
         ax.axvline(float(row["paper"]["fit_fmax"]), color="0.6", lw=0.6, ls=":")
         ax.set_xlabel("$f$ (1 / collision)")

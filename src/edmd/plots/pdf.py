@@ -25,7 +25,7 @@ def _panel(ax, paper, control, suffix, title):
         k = data["kurtosis" + ("_normalised" if suffix else "_pooled")]
         ke = data["kurtosis" + ("_normalised_err" if suffix else "_pooled_err")]
         ax.errorbar(v[ok], d[ok], yerr=err[ok], fmt=marker, color=colour, ms=3, mfc="none",
-                    label=f"e = {data['info']['e']:g}: excess kurtosis {k:.2f} $\\pm$ {ke:.2f}")
+                    label=f"e = {data['info']['e']:g}: excess kurtosis {k:.2f} ± {ke:.2f}")
     e = f"e = {paper['info']['e']:g}"
     ax.semilogy(fine, _gauss(fine, paper["gauss_sigma" + suffix]), color="C2", lw=1.0,
                 label=f"Gaussian fit ({e})")

@@ -45,7 +45,7 @@ def _spectra(ax, spectra):
     for s in spectra:
         f, p = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, p, color=s["colour"], lw=0.8,
-                  label=f"{label_of(s['info'])}: slope {float(s['slope']):.2f} $\\pm$ "
+                  label=f"{label_of(s['info'])}: slope {float(s['slope']):.2f} ± "
                         f"{float(s['slope_err']):.2f}")
     ax.loglog(f, 3 * p[0] * (f / f[0]) ** -2.0, "k:", lw=0.8, label="$1/f^2$")
     ax.set_xlabel("$f$ (1 / collision)")
@@ -61,7 +61,7 @@ def _pdfs(ax, pdfs):
         ax.semilogy(np.asarray(s["v"])[ok], d[ok], marker="os^vD<>"[k % 7], ms=2.5, lw=0.6,
                     mfc="none", color=s["colour"],
                     label=f"{label_of(s['info'])}{' (control)' if s.get('control') else ''}: "
-                          f"kurtosis {float(s['kurtosis_normalised']):.2f} $\\pm$ "
+                          f"kurtosis {float(s['kurtosis_normalised']):.2f} ± "
                           f"{float(s['kurtosis_normalised_err']):.2f}")
     ax.semilogy(v, np.exp(-0.5 * v ** 2) / np.sqrt(2 * np.pi), "k:", lw=0.8, label="Gaussian")
     low = min(np.asarray(s["density_normalised"])[np.asarray(s["density_normalised"]) > 0].min()

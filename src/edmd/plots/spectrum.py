@@ -25,12 +25,12 @@ def spectrum_figure(spectra):
     for k, (ax, (label, s)) in enumerate(zip(axes.ravel(), spectra.items())):
         f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, np.asarray(s["null_power"])[1:], color="0.6", lw=0.8,
-                  label=f"shuffled-increment null: {s['null_slope']:.2f} $\\pm$ "
+                  label=f"shuffled-increment null: {s['null_slope']:.2f} ± "
                         f"{s['null_slope_err']:.2f}")
         if "drift_null_power" in s:
             ax.loglog(f, np.asarray(s["drift_null_power"])[1:], color="C2", lw=0.8, alpha=0.8,
                       label=f"drift-aware null ({int(s['drift_window'])}-collision windows): "
-                            f"{s['drift_null_slope']:.2f} $\\pm$ {s['drift_null_slope_err']:.2f}")
+                            f"{s['drift_null_slope']:.2f} ± {s['drift_null_slope_err']:.2f}")
         ax.loglog(f, P, color="C0", lw=0.8, label=r"$\tilde E$")
         bx, by, be = s["binned_log_f"], s["binned_log_P"], s["binned_err"]
         ax.errorbar(10**bx, 10**by, yerr=np.log(10) * 10**by * be, fmt="o", color="C0",
@@ -38,7 +38,7 @@ def spectrum_figure(spectra):
         c = fit_line(bx, by, be, s["slope"])
         xf = np.array([s["fit_fmin"], s["fit_fmax"]])
         ax.loglog(xf, 10**c * xf ** s["slope"], color="C1", lw=1.6,
-                  label=f"fit: slope {s['slope']:.2f} $\\pm$ {s['slope_err']:.2f}")
+                  label=f"fit: slope {s['slope']:.2f} ± {s['slope_err']:.2f}")
         # 1/f^2 guide, a factor 3 above the data at the lowest frequency.
         ax.loglog(f, 3 * P[0] * (f / f[0]) ** -2.0, "k--", lw=0.8, label="$1/f^2$")
         ax.set_xlabel("$f$ (1 / collision)")
