@@ -1,8 +1,8 @@
 """Time a clean full rebuild of the pipeline, cold and warm, and say where the time goes.
 
-Runs nested `snakemake --cores N --forceall` in a
-scratch directory that links Snakefile, workflow/, config/ and src/ of this checkout (so
-results/ here is never touched), with the same config files as the calling run:
+Runs nested `snakemake --cores N --forceall` in a scratch directory that links Snakefile,
+workflow/, config/, src/ and profiles/ (the workflow profile) of this checkout (so results/
+here is never touched), with the same config files as the calling run:
 - cold: NUMBA_CACHE_DIR is an empty directory and results/ does not exist;
 - warm (repeated): results/ removed again, the numba cache of the cold run kept;
 - noop: everything up to date (Snakemake start-up, DAG, exit alone).
@@ -140,7 +140,7 @@ def main(snakemake):
     out_csv = Path(snakemake.output.csv).resolve()
     out_proc = Path(snakemake.output.processes).resolve()
     work = Path(tempfile.mkdtemp(prefix="edmd-pipeline-"))
-    for name in ("Snakefile", "workflow", "config", "src"):
+    for name in ("Snakefile", "workflow", "config", "src", "profiles"):
         (work / name).symlink_to(root / name)
     hook_dir = work / ".timing"
     hook_dir.mkdir()
