@@ -79,10 +79,11 @@ FIGURE_COST = {
 def figure_jobs():
     """{job name: figures}, config figure_jobs jobs. With two or more (and fewer than one
     per figure), the figures that read no analysis (fig1, fig7) form the first job, which
-    runs on one core beside the analyses; the others, in FIGURE_NAMES order (the order their inputs are ready), are cut into
-    consecutive parts of near-equal drawing time (FIGURE_COST), so that each job starts
-    when its stages are done and none is left alone at the end. A job of one figure is
-    named after that figure, others figures_<k>."""
+    runs on one core beside the analyses; the others, in FIGURE_NAMES order (the order
+    their inputs are ready), are cut into consecutive parts of near-equal drawing time
+    (FIGURE_COST), so that each job starts when its stages are done and none is left
+    alone at the end. A job of one figure is named after that figure, others
+    figures_<k>."""
     n = min(config["figure_jobs"], len(FIGURE_NAMES))
     inputless = [name for name in FIGURE_NAMES if not FIGURE_INPUTS[name]]
     parts, rest = [], list(FIGURE_NAMES)
