@@ -61,17 +61,7 @@ rule all:
 refuse_holes(sys.argv)
 
 
-# After every scheduling pass Snakemake arms a 1-s timer of its job rate limiter, a
-# non-daemon thread: the process waited for the last one, up to a second after the run
-# had ended. Once the run is over nothing needs it.
-def release_exit_timers(log):
-    import threading
-
-    for thread in threading.enumerate():
-        if isinstance(thread, threading.Timer):
-            thread.cancel()
-
-
+# Snakemake's exit does not wait for its rate-limiter timer (workflow/rules/common.smk).
 onsuccess:
     release_exit_timers(log)
 

@@ -113,6 +113,18 @@ PRIORITY = {
 }
 
 
+def release_exit_timers(log):
+    """After every scheduling pass Snakemake arms a 1-s timer of its job rate limiter, a
+    non-daemon thread: the process waited for the last one, up to a second after the run
+    had ended (the Snakefile's onsuccess and onerror call this). Once the run is over
+    nothing needs it."""
+    import threading
+
+    for thread in threading.enumerate():
+        if isinstance(thread, threading.Timer):
+            thread.cancel()
+
+
 # ----------------------------------------------------------------------------- package code
 # The code trigger does not see modules a script imports: each rule lists, as inputs, the
 # package files its script imports, read from the import graph (edmd.code_deps). Editing a
