@@ -137,12 +137,14 @@ say "local run of config/ci.yaml"
 
 # The profile runs one job per seed; on a two-core test node each job's start-up (about 8 s)
 # dominates, so batch two seeds per job here (SEEDS_PER_JOB=1 for the profile's fan-out).
-# The local run batches four (config/ci.yaml): the results must not depend on it.
+# The local run batches four (config/ci.yaml): the results must not depend on it. One core
+# per job, as in the profile: two jobs share the node instead of one taking both.
 seeds_per_job=${SEEDS_PER_JOB:-2}
 say "run of config/ci.yaml through profiles/slurm (seeds_per_job=$seeds_per_job)"
 (cd "$tmp/slurm" && PYTHONPATH="$tmp/slurm/src" timeout 1800 \
     snakemake --profile profiles/slurm --configfile config/ci.yaml --jobs 4 \
-    --config seeds_per_job="$seeds_per_job" batches_per_job=1 --seconds-between-status-checks 2 \
+    --config seeds_per_job="$seeds_per_job" batches_per_job=1 threads_per_job=1 \
+    --seconds-between-status-checks 2 \
     >"$tmp/slurm.log" 2>&1) || { tail -40 "$tmp/slurm.log"; exit 1; }
 
 # ----------------------------------------------------------------------------- checks

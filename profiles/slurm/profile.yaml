@@ -31,6 +31,9 @@ slurm-init-seconds-before-status-checks: 5
 config:
   - seeds_per_job=1
   - batches_per_job=1
+  # One core per job: the cluster runs jobs side by side (forked workers share a job's
+  # start-up, which a one-seed job does not have; docs/cluster.md).
+  - threads_per_job=1
 # Interrupted runs leave incomplete outputs: rerun them instead of stopping.
 rerun-incomplete: true
 printshellcmds: true
