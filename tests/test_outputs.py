@@ -165,14 +165,20 @@ def test_a_kill_during_a_checkpoint_write_leaves_the_previous_one_usable(tmp_pat
 
 def test_ctrl_c_ends_in_one_line_and_leaves_no_part_file(tmp_path):
     out = tmp_path / "run.h5"
+    # SIGINT as at a terminal, also when the tests run from a shell's background job (which
+    # starts them with SIGINT ignored); and no 10^8-collision run left behind if it fails.
     proc = subprocess.Popen([*EDMD, "simulate", "--collisions", "100000000", "--quiet",
                              "--checkpoint-every", "0.2", "--out", str(out)],
-                            stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 30
-    while not os.path.exists(f"{out}.checkpoint") and time.time() < deadline:
-        time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
-    _, err = proc.communicate(timeout=60)
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    try:
+        deadline = time.time() + 60
+        while not os.path.exists(f"{out}.checkpoint") and time.time() < deadline:
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
     assert proc.returncode == 130
     assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
     assert "interrupted" in err and "resumes from the checkpoint" in err

@@ -41,3 +41,19 @@ def test_one_worker_runs_everything_here_in_order():
 def test_a_failing_task_raises_here():
     with pytest.raises(ValueError, match="task 3 failed"):
         run_tasks(_fail_on_three, range(6), workers=2)
+
+
+def test_workers_with_a_sigterm_handler_end_without_hanging():
+    # The simulation job installs exit_on_sigterm before forking; stopping idle workers by
+    # signal (what `with Pool` does) could leave one waiting forever on the task queue's
+    # lock. 100 rounds hung within seconds that way; they end when the workers are closed.
+    import subprocess
+    import sys
+
+    code = ("from edmd.outputs import exit_on_sigterm; exit_on_sigterm()\n"
+            "from edmd.workers import run_tasks\n"
+            "for _ in range(100):\n"
+            "    assert run_tasks(abs, range(-4, 4), 2) == [4, 3, 2, 1, 0, 1, 2, 3]\n")
+    result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                            timeout=120)
+    assert result.returncode == 0, result.stderr

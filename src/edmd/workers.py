@@ -32,8 +32,19 @@ def run_tasks(function, tasks, workers: int, cost=None, warm_up: bool = False) -
         results[first] = function(tasks[first])
     # Fork (not spawn): the point is to inherit the loaded modules. The parent holds no
     # open HDF5 file and runs no thread here.
-    with multiprocessing.get_context("fork").Pool(min(workers, len(order))) as pool:
+    pool = multiprocessing.get_context("fork").Pool(min(workers, len(order)))
+    try:
         for i, result in zip(order, pool.imap(function, [tasks[i] for i in order],
                                               chunksize=1)):
             results[i] = result
+        # Done: the workers end on the pool's sentinel. Pool.terminate (what `with Pool`
+        # does) signals them instead, and a worker that inherited a SIGTERM handler
+        # (edmd.outputs.exit_on_sigterm) can be caught waiting on the task queue's lock
+        # that another held as it was stopped: the join then waits forever.
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
     return [results[i] for i in range(len(tasks))]
