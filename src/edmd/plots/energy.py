@@ -42,7 +42,7 @@ def energy_figure(series):
         ax.plot(n, guide, "--", color="C1", lw=1.0,
                 label=f"$\\exp(-\\varepsilon n_{{col}})$, $\\varepsilon$ = {eps:.4g}")
         if t0 > 0:
-            ax.axvspan(0, t0, color="0.92", lw=0, label="transient (discarded)")
+            ax.axvspan(0, t0, fc="0.9", ec="0.6", lw=0.6, label="transient (discarded)")
         ax.set_yscale("log")
         ax.set_xlim(0, n[-1])
         ax.set_xlabel("$n_{col}$ (disk-disk collisions)")

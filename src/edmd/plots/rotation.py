@@ -37,7 +37,7 @@ def _energies(ax, energies):
             ax.plot(n, (log_e.mean(axis=0) - per_disk) / np.log(10), color=colour, lw=0.9,
                     label=label_of(s["info"]) + ": $E$")
     ax.set_xlabel("$n_{col}$")
-    ax.set_ylabel(r"$\log_{10}(E / N)$ (mean of $\log$ over seeds)")
+    ax.set_ylabel(r"$\log_{10}(E / N)$ (mean of log over seeds)")
     ax.legend(fontsize=5.5, loc="lower left")
 
 
