@@ -708,17 +708,18 @@ def test_protocol_nulls_equal_the_row_by_row_definition():
     assert (log_E.shape[1] - 1 - 40 // 2) % (2560 // null_windows // 2) != 0  # partial window
 
 
-def test_scaled_energy_samples_equal_scaled_energy_segments_row_by_row():
+def test_scaled_energy_of_rows_equals_each_row_alone():
     rng = np.random.default_rng(5)
     log_E = np.cumsum(-1e-3 + 1e-2 * rng.normal(size=(6, 2049)), axis=1)
     eps = 1e-3 * (1 + rng.random(6))
-    got = spectra._scaled_energy_samples(log_E, eps, 4, 500, stride=3)
-    want = np.concatenate([spectra.scaled_energy_segments(r, e, 4, 500, stride=3)
-                           for r, e in zip(log_E, eps)])
-    assert np.array_equal(got, want)
-    one = spectra._scaled_energy_samples(log_E, eps[0], 4, 500, stride=3)  # one eps for all
-    assert np.array_equal(one, np.concatenate([
-        spectra.scaled_energy_segments(r, eps[0], 4, 500, stride=3) for r in log_E]))
+    for normalise in ("mean", "initial"):
+        got = scaled.scaled_energy(log_E, eps, n0=7, stride=3, normalise=normalise)
+        want = [scaled.scaled_energy(r, e, n0=7, stride=3, normalise=normalise)
+                for r, e in zip(log_E, eps)]
+        assert np.array_equal(got, want), normalise
+        one = scaled.scaled_energy(log_E, eps[0], stride=3, normalise=normalise)  # one eps
+        assert np.array_equal(one, [scaled.scaled_energy(r, eps[0], stride=3,
+                                                         normalise=normalise) for r in log_E])
 
 
 def test_windowed_null_is_one_permutation_per_window_in_order():

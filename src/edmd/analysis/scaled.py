@@ -10,29 +10,34 @@ from __future__ import annotations
 import numpy as np
 
 
-def scaled_log_energy(log_E, eps: float, n0: int = 0, stride: int = 1):
+def scaled_log_energy(log_E, eps, n0: int = 0, stride: int = 1):
     """log E~(n) = log E(n) + eps n, with n = n0 + k * stride for entry k of `log_E`.
 
     `n0` is the time step of entry 0 (use it when `log_E` is a slice of a longer record).
+    log_E [entries] or [rows, entries] (a series per row); eps one rate or one per row.
     """
     log_E = np.asarray(log_E, dtype=float)
-    n = n0 + stride * np.arange(log_E.size, dtype=float)
-    return log_E + eps * n
+    n = n0 + stride * np.arange(log_E.shape[-1], dtype=float)
+    eps = np.asarray(eps, dtype=float)
+    return log_E + (eps[:, None] if eps.ndim else eps) * n
 
 
-def scaled_energy(log_E, eps: float, n0: int = 0, stride: int = 1, normalise: str = "mean"):
-    """E~ normalised to be of order one, computed without overflow.
+def scaled_energy(log_E, eps, n0: int = 0, stride: int = 1, normalise: str = "mean"):
+    """E~ normalised to be of order one, computed without overflow, series by series along
+    the last axis (as `scaled_log_energy`).
 
     normalise="mean" (default, for plots and spectra): E~ / <E~>, so the series has mean 1
     and its fluctuation is read directly as a fraction of the mean (the paper's Fig. 3 claim).
     normalise="initial": E~ / E~(entry 0) = E~ / E_0 * exp(-eps n0).
+    A row of a 2-D log_E gives the bits of that row alone: the max and the mean run along the
+    contiguous last axis, where numpy sums each row as a 1-D array.
     """
     log_tilde = scaled_log_energy(log_E, eps, n0=n0, stride=stride)
     if normalise == "mean":
-        shifted = np.exp(log_tilde - log_tilde.max())  # <= 1: no overflow
-        return shifted / shifted.mean()
+        shifted = np.exp(log_tilde - log_tilde.max(axis=-1, keepdims=True))  # <= 1
+        return shifted / shifted.mean(axis=-1, keepdims=True)
     if normalise == "initial":
-        return np.exp(log_tilde - log_tilde[0])
+        return np.exp(log_tilde - log_tilde[..., :1])
     raise ValueError(f"normalise must be 'mean' or 'initial', got {normalise!r}")
 
 

@@ -165,16 +165,16 @@ def windowed_shuffled_increment_null(log_E, window: int, rng):
     is `shuffled_increment_null`.
     """
     log_E = np.asarray(log_E, dtype=float)
-    steps = np.diff(log_E)
-    window = int(window)
-    if window < 1:
-        raise ValueError(f"window must be >= 1, got {window}")
-    return log_E[0] + np.concatenate(([0.0], np.cumsum(_shuffle_within(steps, window, rng))))
+    steps = _shuffle_within(np.diff(log_E), window, rng)
+    return log_E[0] + np.concatenate(([0.0], np.cumsum(steps)))
 
 
 def _shuffle_within(steps, window: int, rng):
     """`steps` [n] permuted within consecutive windows of `window` (the last may be shorter):
     one rng.permutation per window, in order."""
+    window = int(window)
+    if window < 1:
+        raise ValueError(f"window must be >= 1, got {window}")
     out = np.empty_like(steps)
     for a in range(0, steps.size, window):
         out[a : a + window] = rng.permutation(steps[a : a + window])
@@ -216,21 +216,6 @@ def scaled_energy_segments(log_E, eps: float, every: int, length: int, n_segment
     return sample_series(tilde, every, length, n_segments)
 
 
-def _scaled_energy_samples(log_E, eps, every: int, length: int, stride: int = 1):
-    """`scaled_energy_segments(row, eps, every, length, stride=stride)` (n0 = 0, one segment)
-    of every row of log_E [rows, entries], as one array [rows, length]; eps is one rate for
-    all rows or one per row [rows].
-
-    scaled.scaled_energy (normalise="mean") on all rows at once, operation for operation
-    (scaled.py takes one series), so each row is bit for bit the same: the steps are
-    elementwise, and the max and the mean are along the contiguous last axis, where numpy
-    sums each row pairwise exactly as a 1-D array. Only the sampled points are divided."""
-    n = stride * np.arange(log_E.shape[1], dtype=float)
-    log_tilde = log_E + np.reshape(eps, (-1, 1)) * n
-    shifted = np.exp(log_tilde - log_tilde.max(axis=1, keepdims=True))  # <= 1: no overflow
-    return shifted[:, ::every][:, :length] / shifted.mean(axis=1, keepdims=True)
-
-
 def energy_spectrum_protocol(log_E, eps, transient: int, stride: int, collisions: int,
                              sample_every: int, window: str, fit_bins: int, null_repeats: int,
                              null_windows: int, rng) -> dict:
@@ -246,6 +231,8 @@ def energy_spectrum_protocol(log_E, eps, transient: int, stride: int, collisions
     the null carries the bend a drifting eps gives E~. Returns the arrays and numbers of the
     scene's spectrum.npz (f, power, slope, null_power, ..., fit_fmin, fit_fmax, binned_*).
     """
+    from .scaled import scaled_energy
+
     if sample_every % stride:
         raise ValueError(f"sample_every = {sample_every} is not a multiple of the energy "
                          f"stride {stride}")
@@ -271,13 +258,11 @@ def energy_spectrum_protocol(log_E, eps, transient: int, stride: int, collisions
             for walk in walks:
                 np.cumsum(shuffle(steps), out=walk[1:])
             walks += row[0]
-            segs.append(_scaled_energy_samples(walks, e, every, length, stride))
+            segs.append(scaled_energy(walks, e, stride=stride)[:, ::every][:, :length])
         return power_spectrum(np.concatenate(segs), dt=dt, window=window)[1:]
 
     P_null, P_null_err = null_spectrum(rng.permutation)
     drift_window = collisions // null_windows // stride
-    if drift_window < 1:  # as windowed_shuffled_increment_null
-        raise ValueError(f"window must be >= 1, got {drift_window}")
     P_drift, P_drift_err = null_spectrum(lambda steps: _shuffle_within(steps, drift_window, rng))
     fmin, fmax = fit_band(f, dt)
     slope, slope_err = spectrum_slope(f, P, dt, fit_bins, P_err=P_err)
