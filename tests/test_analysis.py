@@ -732,8 +732,8 @@ def test_windowed_null_is_one_permutation_per_window_in_order():
     assert a.bit_generator.state == b.bit_generator.state
 
 
-# The single-disk protocol's shortcuts equal their definitions bit for bit: one line fit per
-# row, and each run's autocorrelation cut from the transform of all runs' series.
+# The single-disk protocol's shortcut equals its definition bit for bit: each run's
+# autocorrelation cut from the transform of all runs' series.
 def _ar1_series(rng, tau, n, series):
     rho = np.exp(-1.0 / tau)
     x = np.empty((n, series))
@@ -742,18 +742,6 @@ def _ar1_series(rng, tau, n, series):
     for k in range(1, n):
         x[k] = rho * x[k - 1] + noise[k]
     return x
-
-
-def test_exp_decay_taus_is_the_per_row_polyfit():
-    _, c = lorentzian.autocorrelation(_ar1_series(np.random.default_rng(1), 6.0, 600, 40),
-                                      max_lag=30)
-    rows = c[:, :12]  # as autocorrelation_time slices it (strided rows); some not > 0
-    ok = np.all(rows > 0, axis=1)
-    assert 0 < ok.sum() < len(rows)
-    loop = [lorentzian._exp_decay_fit(np.arange(12.0), row)[0] for row, keep in zip(rows, ok)
-            if keep]
-    new = lorentzian._exp_decay_taus(np.arange(12.0), [r for r, keep in zip(rows, ok) if keep])
-    assert np.array_equal(new, loop)
 
 
 def test_each_runs_two_timescale_fit_is_that_of_its_own_autocorrelation():

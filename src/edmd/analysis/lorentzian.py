@@ -119,21 +119,6 @@ def _exp_decay_fit(lags, c):
     return -1.0 / slope, np.exp(intercept)
 
 
-def _exp_decay_taus(lags, rows) -> np.ndarray:
-    """The tau of `_exp_decay_fit` (np.polyfit of log C on lags) for each row, bit for bit.
-
-    polyfit's scaled Vandermonde matrix is the same for every row, so it is built once; the
-    solve stays one lstsq per row, since a 2-D right-hand side goes through other LAPACK/BLAS
-    paths and changes the last bits (so would a closed-form line fit).
-    """
-    lhs = np.vander(np.asarray(lags, dtype=float), 2)
-    scale = np.sqrt((lhs * lhs).sum(axis=0))
-    lhs /= scale
-    rcond = len(lhs) * np.finfo(float).eps
-    slopes = np.array([np.linalg.lstsq(lhs, np.log(row), rcond)[0][0] for row in rows])
-    return -1.0 / (slopes / scale[0])
-
-
 _C_MIN = 0.1  # autocorrelation_time's default c_min
 
 
@@ -163,8 +148,7 @@ def _autocorrelation_time(lags, c, dt: float = 1.0, c_min: float = _C_MIN) -> di
     tau, amplitude = _exp_decay_fit(fit_lags, mean_c[:k_end])
     if c.shape[0] > 1:
         rows = c[:, :k_end]
-        positive = np.all(rows > 0, axis=1)  # log C needs C > 0 at every fitted lag
-        taus = _exp_decay_taus(fit_lags, [row for row, ok in zip(rows, positive) if ok])
+        taus = [_exp_decay_fit(fit_lags, row)[0] for row in rows if np.all(row > 0)]
         tau_err = np.std(taus, ddof=1) / np.sqrt(len(taus)) if len(taus) > 1 else np.nan
     else:
         (slope, _), cov = np.polyfit(fit_lags, np.log(mean_c[:k_end]), 1, cov=True)
