@@ -261,22 +261,49 @@ def test_no_legend_covers_data_in_any_saved_figure(tmp_path):
 
 
 @pytest.mark.parametrize("loc", ["upper left", "lower right"])
-def test_a_legend_over_data_is_cleared_by_widening_the_axes(tmp_path, loc):
-    """A curve through the legend's corner (as after a config edit moves the curves): the
-    check sees it, and save widens the y range on the legend's side until it is clear."""
+def test_a_legend_over_data_moves_to_a_clear_place_of_its_axes(tmp_path, loc):
+    """A curve through the legend's corner (as after a config edit moves the curves): save
+    moves the legend to a place of its axes that covers nothing, on its own side first,
+    and leaves the y range (and so the layout) as it was."""
     from edmd.plots import legend_overlaps, use_style
 
     plt = use_style()
     fig, ax = plt.subplots()
     x = np.linspace(0, 1, 200)
-    ax.plot(x, np.full_like(x, 0.9 if loc.startswith("upper") else 0.1), label="flat line")
-    ax.plot(x, x, label="diagonal")
+    ax.plot(x, np.where(x < 0.5, 0.97, 0.5) if loc.startswith("upper") else
+            np.where(x > 0.5, 0.03, 0.5), label="step")
+    ax.set_ylim(0, 1)
+    ax.legend(loc=loc)
+    fig.canvas.draw()
+    assert legend_overlaps(ax, fig.canvas.get_renderer())
+    save(fig, tmp_path / "f.png")
+    renderer = fig.canvas.get_renderer()
+    assert not legend_overlaps(ax, renderer)
+    assert ax.get_ylim() == (0, 1)
+    box, frame = ax.get_legend().get_window_extent(renderer), ax.get_window_extent(renderer)
+    upper = box.y0 > frame.y0 + 0.5 * frame.height
+    assert upper == loc.startswith("upper")  # the legend's own side had room
+    plt.close(fig)
+
+
+@pytest.mark.parametrize("loc", ["upper left", "lower right"])
+def test_a_legend_with_no_clear_place_is_cleared_by_widening_the_axes(tmp_path, loc):
+    """Curves along the top and the bottom leave no clear place in the axes: save widens
+    the y range on the legend's side until the legend covers no data."""
+    from edmd.plots import legend_overlaps, use_style
+
+    plt = use_style()
+    fig, ax = plt.subplots()
+    x = np.linspace(0, 1, 200)
+    ax.plot(x, np.full_like(x, 0.95), label="top")
+    ax.plot(x, np.full_like(x, 0.05), label="bottom")
     ax.set_ylim(0, 1)
     ax.legend(loc=loc)
     fig.canvas.draw()
     assert legend_overlaps(ax, fig.canvas.get_renderer())
     save(fig, tmp_path / "f.png")
     assert not legend_overlaps(ax, fig.canvas.get_renderer())
+    assert ax.get_legend()._loc == ax.get_legend().codes[loc]  # not moved
     lo, hi = ax.get_ylim()
     assert (hi > 1 and lo == 0) if loc.startswith("upper") else (lo < 0 and hi == 1)
     plt.close(fig)

@@ -134,16 +134,49 @@ def legend_overlaps(ax, renderer) -> bool:
     return False
 
 
+# Where a legend that covers data may go instead, inside its axes: the corners, then the
+# middle of the top and bottom edges; tried on the legend's own side first.
+LEGEND_PLACES = ("upper right", "upper left", "upper center",
+                 "lower left", "lower right", "lower center")
+
+
+def relocate_legend(ax, renderer) -> bool:
+    """Move the legend of `ax`, which covers data, to the first of LEGEND_PLACES (its own
+    half of the axes first) where it lies inside the axes and covers none; True if one
+    was found, else the legend is left where it was. Legends anchored elsewhere than
+    their axes (bbox_to_anchor) are not moved."""
+    from matplotlib.legend import Legend
+
+    legend = ax.get_legend()
+    frame = ax.get_window_extent(renderer)
+    placed = {code: name for name, code in Legend.codes.items()}.get(legend._loc)
+    if placed is None or legend.get_bbox_to_anchor().bounds != ax.bbox.bounds:
+        return False
+    side = placed.split()[0]
+    for place in sorted(LEGEND_PLACES, key=lambda p: p.split()[0] != side):
+        if place == placed:
+            continue
+        legend.set_loc(place)
+        box = legend.get_window_extent(renderer)
+        inside = frame.contains(*box.p0) and frame.contains(*box.p1)
+        if inside and not legend_overlaps(ax, renderer):
+            return True
+    legend.set_loc(placed)
+    return False
+
+
 def clear_legends(fig, engine=None, step: float = 0.06, max_steps: int = 60) -> bool:
-    """Widen the y range of every axes whose legend covers data, on the legend's side (up
-    for a legend in the upper half, down in the lower half), until it covers none.
+    """Keep every legend inside an axes off the data: move a legend that covers data to a
+    clear place in its axes (`relocate_legend`); where there is none, widen the y range
+    on the legend's side (up for a legend in the upper half, down in the lower half) until
+    it covers none.
 
     Fixed legend positions cannot suit every run (a config edit moves the curves); this
     keeps "no legend over data" true for each. Call it on a laid-out figure (`save` does).
-    Widening changes tick labels, and with them the layout: the layout then runs again
-    (`_layout`) and the check repeats, at most three rounds. Returns the tight box of the
-    final layout if any axes was widened, else None (figures with clear legends are left
-    exactly as they were)."""
+    A move leaves the layout as it is; widening changes tick labels, and with them the
+    layout: the layout then runs again (`_layout`) and the check repeats, at most three
+    rounds. Returns the tight box of the final layout if any axes was widened, else None
+    (figures whose legends stayed inside their axes keep their layout)."""
     bbox = None
     for _ in range(3):
         renderer = fig.canvas.get_renderer()
@@ -151,6 +184,8 @@ def clear_legends(fig, engine=None, step: float = 0.06, max_steps: int = 60) -> 
         for ax in fig.axes:
             legend = ax.get_legend()
             if legend is None:
+                continue
+            if legend_overlaps(ax, renderer) and relocate_legend(ax, renderer):
                 continue
             frame = ax.get_window_extent(renderer)
             upper = legend.get_window_extent(renderer).y0 > frame.y0 + 0.5 * frame.height
