@@ -203,6 +203,64 @@ def test_math_parsed_once_for_all_renderers_and_files_unchanged(tmp_path):
     assert blobs[0] == blobs[1]
 
 
+def test_shared_text_layouts_leave_every_figure_byte_identical(tmp_path):
+    """Every figure, drawn with the process-wide text layout cache and with matplotlib's
+    own layout, gives the same PDF and PNG bytes."""
+    import matplotlib.pyplot as plt
+    from matplotlib.text import Text
+
+    from edmd.plots import use_style
+
+    use_style()
+    shared = Text._get_layout
+    assert shared.shared_cache is not None
+    blobs = {}
+    try:
+        for cached in (shared, shared.replaced):
+            Text._get_layout = cached
+            shared.shared_cache.clear()
+            for name, fig in _figures(np.random.default_rng(5)).items():
+                paths = [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"]
+                save(fig, paths)
+                plt.close(fig)
+                blobs.setdefault(name, []).append([p.read_bytes() for p in paths])
+    finally:
+        Text._get_layout = shared
+    assert all(a == b for a, b in blobs.values()), [n for n, (a, b) in blobs.items() if a != b]
+
+
+def test_shared_text_layout_follows_every_change_of_a_text():
+    """A text changed after it was measured (string, size, rotation, alignment, line
+    spacing, dpi) measures as matplotlib's own layout measures it."""
+    from matplotlib.text import Text
+
+    from edmd.plots import use_style
+
+    plt = use_style()
+    shared = Text._get_layout
+    fig, ax = plt.subplots()
+    text = ax.text(0.2, 0.3, "$10^{-3}$ and text")
+    renderer = fig.canvas.get_renderer()
+    changes = [lambda: None, lambda: text.set_text("other\ntwo lines"),
+               lambda: text.set_fontsize(13), lambda: text.set_rotation(35),
+               lambda: text.set_ha("right"), lambda: text.set_va("top"),
+               lambda: text.set_linespacing(2.0), lambda: text.set_multialignment("right"),
+               lambda: text.set_rotation_mode("anchor"), lambda: text.set_fontstyle("italic"),
+               lambda: text.set_position((0.6, 0.1)), lambda: fig.set_dpi(90)]
+    try:
+        for change in changes:
+            change()
+            renderer = fig.canvas.get_renderer()
+            extents = []
+            for layout in (shared, shared.replaced):
+                Text._get_layout = layout
+                extents.append(text.get_window_extent(renderer).bounds)
+            assert extents[0] == extents[1]
+    finally:
+        Text._get_layout = shared
+    plt.close(fig)
+
+
 def test_save_draws_each_file_once_and_keeps_the_tight_box(tmp_path):
     """bbox_inches="tight" or a layout engine left on would draw every file twice."""
     import matplotlib.pyplot as plt

@@ -27,9 +27,11 @@ def use_style():
     import matplotlib.pyplot as plt
 
     from .mathtext_cache import share_parsed_math
+    from .text_layout_cache import share_text_layouts
 
     plt.style.use(STYLE)
     share_parsed_math()
+    share_text_layouts()
     return plt
 
 
