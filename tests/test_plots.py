@@ -261,6 +261,64 @@ def test_shared_text_layout_follows_every_change_of_a_text():
     plt.close(fig)
 
 
+def test_ticks_computed_once_leave_every_figure_byte_identical(tmp_path, monkeypatch):
+    """Every figure saved with each axis's ticks computed once per state and with
+    matplotlib computing them at every request gives the same PDF and PNG bytes."""
+    import contextlib
+
+    import matplotlib.pyplot as plt
+
+    from edmd.plots import tick_memo
+
+    blobs = {}
+    for memo in (tick_memo.ticks_computed_once, contextlib.nullcontext):
+        monkeypatch.setattr(tick_memo, "ticks_computed_once", memo)
+        for name, fig in _figures(np.random.default_rng(6)).items():
+            paths = [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"]
+            save(fig, paths)
+            plt.close(fig)
+            blobs.setdefault(name, []).append([p.read_bytes() for p in paths])
+    assert all(a == b for a, b in blobs.values()), [n for n, (a, b) in blobs.items() if a != b]
+
+
+def test_ticks_computed_once_follow_every_change_of_an_axis():
+    """Inside the block, an axis changed after its ticks were computed (limits, data, axes
+    size, dpi, scale, locator, formatter, tick parameters) gives the ticks and labels that
+    matplotlib computes afresh; outside it matplotlib's own method is back."""
+    from matplotlib.axis import Axis
+    from matplotlib.ticker import FixedLocator, FormatStrFormatter
+
+    from edmd.plots import use_style
+    from edmd.plots.tick_memo import ticks_computed_once
+
+    plt = use_style()
+    fig, ax = plt.subplots()
+    line, = ax.plot([1, 2, 3], [1, 10, 100])
+    own = Axis._update_ticks
+
+    def ticks(axis, update):
+        return [(t.get_loc(), t.label1.get_text()) for t in update(axis)]
+
+    changes = [lambda: None, lambda: ax.set_ylim(0.5, 500), lambda: ax.set_yscale("log"),
+               lambda: ax.set_position([0.2, 0.2, 0.3, 0.3]), lambda: fig.set_dpi(40),
+               lambda: ax.yaxis.set_major_locator(FixedLocator([1, 7, 70])),
+               lambda: ax.yaxis.set_major_formatter(FormatStrFormatter("%.1f")),
+               lambda: ax.tick_params(axis="y", which="minor", left=False, right=False),
+               lambda: ax.tick_params(axis="y", labelsize=20),
+               lambda: line.set_data([1, 2, 3], [-1, 5, 9]) or ax.relim() or ax.set_yscale(
+                   "linear") or ax.autoscale_view(), lambda: ax.set_xlim(2, 2.5)]
+    with ticks_computed_once():
+        memo = Axis._update_ticks
+        assert memo is not own
+        for change in changes:
+            change()
+            for axis in (ax.xaxis, ax.yaxis):
+                first = ticks(axis, memo)
+                assert ticks(axis, memo) == first == ticks(axis, own)
+    assert Axis._update_ticks is own
+    plt.close(fig)
+
+
 def test_save_draws_each_file_once_and_keeps_the_tight_box(tmp_path):
     """bbox_inches="tight" or a layout engine left on would draw every file twice."""
     import matplotlib.pyplot as plt

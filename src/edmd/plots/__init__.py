@@ -44,33 +44,37 @@ def save(fig, paths):
 
     The figure is laid out and its tight bounding box found once for all files: with
     bbox_inches="tight" every savefig would run the constrained layout and draw twice,
-    which cost more than the drawing itself."""
+    which cost more than the drawing itself. While it saves, each axis computes its ticks
+    once per state (`tick_memo`)."""
     import matplotlib as mpl
 
+    from .tick_memo import ticks_computed_once
     from .ticks import sparse_log_minor_ticks
 
     paths = [paths] if isinstance(paths, (str, Path)) else paths
     sparse_log_minor_ticks(fig)
-    engine = fig.get_layout_engine()
-    bbox = _layout(fig, engine)
-    widened = clear_legends(fig, engine)
-    if widened is not None:
-        bbox = widened
-    # Saving without any layout engine: with one (even the "none" placeholder) savefig draws
-    # the figure once more; the style's constrained_layout.use would bring one back.
-    with mpl.rc_context({"figure.constrained_layout.use": False, "figure.autolayout": False}):
-        fig.set_layout_engine(None)
-        try:
-            for path in map(str, paths):
-                if path.endswith(".pdf"):
-                    fig.savefig(path, bbox_inches=bbox, metadata=PDF_METADATA)
-                elif path.endswith(".png"):
-                    fig.savefig(path, bbox_inches=bbox, metadata=PNG_METADATA,
-                                pil_kwargs=PNG_OPTIONS)
-                else:
-                    raise ValueError(f"{path}: figures are written as .pdf or .png")
-        finally:
-            fig.set_layout_engine(engine)
+    with ticks_computed_once():
+        engine = fig.get_layout_engine()
+        bbox = _layout(fig, engine)
+        widened = clear_legends(fig, engine)
+        if widened is not None:
+            bbox = widened
+        # Saving without any layout engine: with one (even the "none" placeholder) savefig
+        # draws the figure once more; the style's constrained_layout.use would bring one back.
+        with mpl.rc_context({"figure.constrained_layout.use": False,
+                             "figure.autolayout": False}):
+            fig.set_layout_engine(None)
+            try:
+                for path in map(str, paths):
+                    if path.endswith(".pdf"):
+                        fig.savefig(path, bbox_inches=bbox, metadata=PDF_METADATA)
+                    elif path.endswith(".png"):
+                        fig.savefig(path, bbox_inches=bbox, metadata=PNG_METADATA,
+                                    pil_kwargs=PNG_OPTIONS)
+                    else:
+                        raise ValueError(f"{path}: figures are written as .pdf or .png")
+            finally:
+                fig.set_layout_engine(engine)
 
 
 def legend_overlaps(ax, renderer) -> bool:
