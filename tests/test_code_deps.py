@@ -92,8 +92,9 @@ def up_to_date(tmp_path_factory):
     assert rows, summary.stderr
     for path, _, rule, *_ in rows:
         target = work / path
-        if rule.startswith("simulate"):  # simulate, or simulate_<k> with batches_per_job
-            first, last = map(int, re.search(r"seeds(\d+)-(\d+)", path).groups())
+        batch = re.search(r"/seeds(\d+)-(\d+)$", path)
+        if rule.startswith("simulate") and batch:  # a batch folder (not the job's usage TSV)
+            first, last = map(int, batch.groups())
             target.mkdir(parents=True, exist_ok=True)
             for name in [f"seed{s}.h5" for s in range(first, last + 1)] + [
                     ".snakemake_timestamp"]:

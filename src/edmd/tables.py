@@ -1,5 +1,5 @@
-"""The pipeline's tables (results/tables/*.csv, results/benchmarks/*.csv and Snakemake's
-benchmark TSVs): one writer and one reader.
+"""The pipeline's tables (results/tables/*.csv, results/benchmarks/*.csv and the jobs' usage
+TSVs): one writer and one reader.
 
 Floats are written with repr (full precision, so a table read back gives the same numbers)
 and read back as floats, True/False as booleans (so a failed check never reads back as the
@@ -9,8 +9,8 @@ a scene called `nan` stays a name) are never converted.
 Nothing read back is trusted blindly: a table is written (atomically) with a sidecar
 `<table>.sha256` in the format of `sha256sum` (`cd results/tables && sha256sum -c
 claims.csv.sha256` checks one by hand), and read_table refuses a table that does not match
-it with edmd.store.DamagedFileError naming the file. Snakemake's benchmark TSVs, which it
-writes itself, are read with verify=False.
+it with edmd.store.DamagedFileError naming the file. The jobs' usage TSVs
+(workflow/scripts/job_usage.py) carry the same digest.
 """
 
 from __future__ import annotations

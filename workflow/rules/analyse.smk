@@ -15,10 +15,9 @@ rule dissipation:
             analysis_file("{scene}", "dissipation.csv"), scene=ANALYSED_ENERGY_SCENES
         ),
         table=f"{TABLES}/dissipation.csv",
+        usage=benchmark_tsv("dissipation"),
     log:
         f"{LOGS}/analyse/dissipation.log",
-    benchmark:
-        benchmark_tsv("dissipation")
     priority: PRIORITY["dissipation"]
     conda:
         "../envs/edmd.yaml"
@@ -45,10 +44,9 @@ rule energy_spectrum:
             analysis_file("{scene}", "spectrum.npz"), scene=ANALYSED_SPECTRUM_SCENES
         ),
         table=f"{TABLES}/spectra.csv",
+        usage=benchmark_tsv("energy_spectrum"),
     log:
         f"{LOGS}/analyse/energy_spectrum.log",
-    benchmark:
-        benchmark_tsv("energy_spectrum")
     priority: PRIORITY["energy_spectrum"]
     conda:
         "../envs/edmd.yaml"
@@ -76,10 +74,9 @@ rule velocity_pdf:
     output:
         pdfs=expand(analysis_file("{scene}", "pdf.npz"), scene=ANALYSED_SNAPSHOT_SCENES),
         table=f"{TABLES}/pdf.csv",
+        usage=benchmark_tsv("velocity_pdf"),
     log:
         f"{LOGS}/analyse/velocity_pdf.log",
-    benchmark:
-        benchmark_tsv("velocity_pdf")
     priority: PRIORITY["velocity_pdf"]
     conda:
         "../envs/edmd.yaml"
@@ -106,10 +103,9 @@ rule displacement_field:
             scene=ANALYSED_SNAPSHOT_SCENES,
         ),
         table=f"{TABLES}/displacement.csv",
+        usage=benchmark_tsv("displacement_field"),
     log:
         f"{LOGS}/analyse/displacement_field.log",
-    benchmark:
-        benchmark_tsv("displacement_field")
     priority: PRIORITY["displacement_field"]
     conda:
         "../envs/edmd.yaml"
@@ -140,10 +136,9 @@ rule single_disk_spectrum:
             analysis_file("{scene}", "lorentzian.npz"), scene=ANALYSED_TRACE_SCENES
         ),
         table=f"{TABLES}/lorentzian.csv",
+        usage=benchmark_tsv("single_disk_spectrum"),
     log:
         f"{LOGS}/analyse/single_disk_spectrum.log",
-    benchmark:
-        benchmark_tsv("single_disk_spectrum")
     priority: PRIORITY["single_disk_spectrum"]
     conda:
         "../envs/edmd.yaml"

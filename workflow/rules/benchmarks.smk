@@ -176,7 +176,7 @@ rule bench_stress:
         "../scripts/bench_stress.py"
 
 
-# Every job of the default target writes a benchmark TSV under results/benchmarks/<rule>/;
+# Every job of the default target writes a usage TSV under results/benchmarks/<rule>/;
 # this rule collects exactly those of the current DAG: {TSV: (rule, job)}.
 RULE_TIME_FILES = {
     benchmark_tsv("simulate", job): ("simulate", job) for job in simulate_jobs()

@@ -17,10 +17,9 @@ rule claims:
             category="Claims",
         ),
         md=f"{TABLES}/claims.md",
+        usage=benchmark_tsv("claims"),
     log:
         f"{LOGS}/claims.log",
-    benchmark:
-        benchmark_tsv("claims")
     priority: PRIORITY["claims"]
     conda:
         "../envs/edmd.yaml"

@@ -67,14 +67,15 @@ def sweep_job_dir(sweep, job):
 
 
 def benchmark_tsv(rule, job="all"):
-    """The `benchmark:` TSV of one job of a rule (bench_rule_times collects them)."""
+    """The usage TSV (wall, CPU, peak memory) one job of a rule writes of itself, its named
+    output `usage` (workflow/scripts/job_usage.py; bench_rule_times collects them)."""
     return f"{BENCH}/{rule}/{job}.tsv"
 
 
 # In the order figure jobs take them (figure_jobs): first the figures that need no analysis
 # or only the energy series (dissipation), then those of the later stages; so with two jobs
 # the first draws while the second core still runs the other analysis stages.
-# The analysis stages (workflow/rules/analyse.smk), each one job with a benchmark TSV.
+# The analysis stages (workflow/rules/analyse.smk), each one job with a usage TSV.
 ANALYSIS_RULES = [
     "dissipation",
     "energy_spectrum",
@@ -361,7 +362,8 @@ def holes():
             todo += [str(f) for f in r.input if isinstance(f, str)]
     pipeline = (f"{ANALYSIS_DIR}/", f"{TABLES}/")
     for r in needed:
-        outputs = [str(f) for f in r.output]
+        # Not the job's own usage TSV (under results/benchmarks/): a record, not a result.
+        outputs = [str(f) for f in r.output if not str(f).startswith(f"{BENCH}/")]
         if not all(f.startswith(pipeline) for f in outputs):
             continue
         found += [

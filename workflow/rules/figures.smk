@@ -132,10 +132,9 @@ for job, names in figure_jobs().items():
             code=code_of("figures.py"),
         output:
             [report_figure(name, name.split("_")[0]) for name in names],
+            usage=benchmark_tsv(job),
         log:
             f"{LOGS}/figures/{job}.log",
-        benchmark:
-            benchmark_tsv(job)
         priority: figure_job_priority(names)
         conda:
             "../envs/edmd.yaml"

@@ -12,11 +12,10 @@ if config["batches_per_job"] == 1:
         input:
             code_of("simulate.py"),
         output:
-            directory(f"{RUNS}/{{scene}}/{{batch}}"),
+            runs=directory(f"{RUNS}/{{scene}}/{{batch}}"),
+            usage=benchmark_tsv("simulate", "{scene}/{batch}"),
         log:
             f"{LOGS}/simulate/{{scene}}/{{batch}}.log",
-        benchmark:
-            benchmark_tsv("simulate", "{scene}/{batch}")
         wildcard_constraints:
             scene="[A-Za-z][A-Za-z0-9_]*",
             batch=r"seeds\d+-\d+",
@@ -48,11 +47,10 @@ else:
             input:
                 code_of("simulate.py"),
             output:
-                [directory(f"{RUNS}/{scene}/{batch}") for scene, batch in batches],
+                runs=[directory(f"{RUNS}/{scene}/{batch}") for scene, batch in batches],
+                usage=benchmark_tsv("simulate", job),
             log:
                 f"{LOGS}/simulate/{job}.log",
-            benchmark:
-                benchmark_tsv("simulate", job)
             priority: PRIORITY["simulate"]
             conda:
                 "../envs/edmd.yaml"

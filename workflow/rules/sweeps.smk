@@ -13,10 +13,9 @@ rule sweep_batch:
         code=code_of("sweep_batch.py"),
     output:
         job=directory(sweep_job_dir("{sweep}", "{job}")),
+        usage=benchmark_tsv("sweep_batch", "{sweep}/{job}"),
     log:
         f"{LOGS}/sweeps/{{sweep}}/{{job}}.log",
-    benchmark:
-        benchmark_tsv("sweep_batch", "{sweep}/{job}")
     wildcard_constraints:
         sweep=SWEEP_NAMES,
         job=r"job\d+",
@@ -138,7 +137,7 @@ rule sweep_summary:
         "../scripts/sweep_summary.py"
 
 
-# Where a sweep's time went: per job, the wall time (benchmark TSV) against the simulation
+# Where a sweep's time went: per job, the wall time (usage TSV) against the simulation
 # and analysis time measured inside the job (timing.csv); the rest is per-job overhead.
 rule sweep_benchmark:
     input:

@@ -1,5 +1,5 @@
-"""Benchmark 4: wall time of the pipeline split by rule, from whatever Snakemake
-`benchmark:` TSV files of the default target's jobs (s, max_rss, cpu_time per job)."""
+"""Benchmark 4: wall time of the pipeline split by rule, from the usage TSV each job of the
+default target writes of itself (s, cpu_time, max_rss; workflow/scripts/job_usage.py)."""
 
 import math
 
@@ -18,7 +18,7 @@ rows = []
 # Only the jobs of the current DAG (params.jobs: the rule and job of each TSV, in order):
 # stale TSVs of other configs or batch layouts would mislead.
 for path, (rule, job) in zip(snakemake.input.tsv, snakemake.params.jobs):
-    for row in read_table(path, delimiter="\t", verify=False):  # Snakemake writes these
+    for row in read_table(path, delimiter="\t"):  # each job's own (job_usage.py)
         rows.append(dict(rule=rule, job=job, wall_s=float(row["s"]),
                          cpu_s=number(row, "cpu_time"), max_rss_mb=number(row, "max_rss"),
                          source=path))

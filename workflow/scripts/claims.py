@@ -8,9 +8,10 @@ from edmd.claims import build_rows, markdown
 
 
 def main(snakemake):
-    from script_common import read_table, redirect_output, rows_by, write_csv
+    from script_common import read_table, record_usage, redirect_output, rows_by, write_csv
 
     redirect_output(snakemake)
+    record_usage(snakemake)
     tables = {k: rows_by(read_table(snakemake.input[k])) for k in
               ("dissipation", "spectra", "pdf", "displacement", "lorentzian")}
     rows = build_rows(snakemake.params.readings, tables, snakemake.params.thresholds)

@@ -6,9 +6,10 @@ import numpy as np
 
 from edmd.analysis.displacement import displacement_protocol
 from edmd.analysis.rows import displacement_row
-from script_common import load_runs, redirect_output, save_npz, scene_file, write_csv
+from script_common import load_runs, record_usage, redirect_output, save_npz, scene_file, write_csv
 
 redirect_output(snakemake)
+record_usage(snakemake)
 p = snakemake.params
 rng = np.random.default_rng(19950102)
 summary = []

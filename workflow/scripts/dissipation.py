@@ -5,9 +5,10 @@ import numpy as np
 
 from edmd.analysis.dissipation import dissipation_protocol
 from edmd.analysis.rows import dissipation_row, dissipation_run_rows
-from script_common import load_runs, redirect_output, save_npz, scene_file, write_csv
+from script_common import load_runs, record_usage, redirect_output, save_npz, scene_file, write_csv
 
 redirect_output(snakemake)
+record_usage(snakemake)
 summary = []
 for scene, info in snakemake.params.scenes.items():
     rotating = "kappa" in info  # rough disks: log_E is the total, log_E_rot its part

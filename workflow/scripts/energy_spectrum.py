@@ -5,9 +5,10 @@ import numpy as np
 
 from edmd.analysis.rows import spectrum_row
 from edmd.analysis.spectra import energy_spectrum_protocol
-from script_common import load_npz, redirect_output, save_npz, scene_file, write_csv
+from script_common import load_npz, record_usage, redirect_output, save_npz, scene_file, write_csv
 
 redirect_output(snakemake)
+record_usage(snakemake)
 p = snakemake.params
 rng = np.random.default_rng(19950101)
 summary = []

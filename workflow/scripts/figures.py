@@ -10,7 +10,7 @@ import time
 
 from edmd.plots import figure_text, save
 from edmd.workers import run_tasks
-from script_common import as_list, load_npz, redirect_output
+from script_common import as_list, load_npz, record_usage, redirect_output
 
 
 def fig1_box(inputs, p):
@@ -159,6 +159,7 @@ def draw(name):
 
 def main(snakemake):
     redirect_output(snakemake)
+    record_usage(snakemake)
     names = list(snakemake.params.figures)
     # On the job's threads: forked workers share the imports, the longest figure first.
     for text in run_tasks(draw, names, snakemake.threads, cost=snakemake.params.costs.get):

@@ -213,7 +213,7 @@ def main(snakemake):
             add(phase, f"{cat}: numba compile (sum)", s["jit"])
             add(phase, f"{cat}: compute, I/O, plotting (sum)", rest)
             add(phase, f"{cat}: process cpu (sum)", s["cpu"])
-        # Simulation proper: the per-seed times the simulate jobs log, and their benchmarks.
+        # Simulation proper: the per-seed times the simulate jobs log, and their usage TSVs.
         if not clean:
             return wall
         seeds = 0.0
@@ -228,7 +228,7 @@ def main(snakemake):
             with open(path) as f:
                 bench += float(next(csv.DictReader(f, delimiter="\t"))["s"])
         if bench:
-            add(phase, "simulate: benchmark TSV s (sum)", bench, "s", "Snakemake benchmark:")
+            add(phase, "simulate: usage TSV s (sum)", bench, "s", "the job's own record")
         return wall
 
     try:

@@ -5,6 +5,7 @@ import sys
 import run_guard  # a damaged input is removed, so that the next run regenerates it
 from edmd.analysis.errors import mean_and_error  # noqa: F401  (the scripts' error bars)
 from edmd.tables import read_table, rows_by, write_csv  # noqa: F401  (the one CSV reader and writer)
+from job_usage import record_usage  # noqa: F401  (every job of the default target)
 
 
 def redirect_output(snakemake):

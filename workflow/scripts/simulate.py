@@ -9,6 +9,7 @@ from edmd.model import RunSpec
 from edmd.outputs import exit_on_sigterm
 from edmd.runner import Progress
 from edmd.workers import run_tasks
+from job_usage import record_usage
 
 
 def run_seed(task):
@@ -25,9 +26,12 @@ def run_seed(task):
 
 
 exit_on_sigterm()  # a cancelled job removes its .part files and locks like Ctrl-C
+record_usage(snakemake)
 with open(snakemake.log[0], "w", buffering=1) as LOG:  # line by line: workers share it
     tasks = []
-    for folder, batch in zip(snakemake.output, snakemake.params.batches):
+    folders = snakemake.output.runs
+    folders = [folders] if isinstance(folders, str) else folders
+    for folder, batch in zip(folders, snakemake.params.batches, strict=True):
         os.makedirs(folder, exist_ok=True)
         tasks += [dict(spec=batch["spec"], seed=seed, path=path, folder=folder)
                   for seed, path in zip(batch["seeds"], batch["files"])]

@@ -31,7 +31,7 @@ from edmd.analysis.pdf import pdf_protocol  # noqa: E402
 from edmd.analysis.spectra import energy_spectrum_protocol  # noqa: E402
 from edmd.io import read_datasets  # noqa: E402
 from edmd.model import RunSpec  # noqa: E402
-from script_common import write_csv  # noqa: E402
+from script_common import record_usage, write_csv  # noqa: E402
 
 STAGES = ("dissipation", "energy_spectrum", "velocity_pdf", "displacement_field",
           "single_disk_spectrum")
@@ -102,6 +102,7 @@ def analyse_point(point, files, disks_per_cell) -> tuple[dict, dict | None]:
 
 
 def main(snakemake):
+    record_usage(snakemake)
     p = snakemake.params
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)

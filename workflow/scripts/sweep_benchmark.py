@@ -11,7 +11,7 @@ def main(snakemake):
     redirect_output(snakemake)
     rows, starts, ends = [], [], []
     for folder, tsv in zip(as_list(snakemake.input.jobs), as_list(snakemake.input.tsv)):
-        bench = read_table(tsv, delimiter="\t", verify=False)[0]  # Snakemake writes these
+        bench = read_table(tsv, delimiter="\t")[0]  # the job's own (job_usage.py)
         # cpu_time: the job's CPU seconds; on a shared machine the wall time is longer by
         # the share of a core it got (mean_load, percent).
         wall, cpu = float(bench["s"]), float(bench["cpu_time"])

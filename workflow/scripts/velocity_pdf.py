@@ -3,13 +3,22 @@
 
 from edmd.analysis.pdf import pdf_protocol
 from edmd.analysis.rows import pdf_row
-from script_common import load_npz, load_runs, redirect_output, save_npz, scene_file, write_csv
+from script_common import (
+    load_npz,
+    load_runs,
+    record_usage,
+    redirect_output,
+    save_npz,
+    scene_file,
+    write_csv,
+)
 
 NPZ = ("v", "density", "error", "density_normalised", "error_normalised", "gauss_sigma",
        "exp_b", "gauss_sigma_normalised", "exp_b_normalised", "kurtosis_pooled",
        "kurtosis_pooled_err", "kurtosis_normalised", "kurtosis_normalised_err", "snapshots")
 
 redirect_output(snakemake)
+record_usage(snakemake)
 p = snakemake.params
 summary = []
 for scene, info in p.scenes.items():

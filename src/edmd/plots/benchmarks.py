@@ -174,7 +174,7 @@ def stress_figure(rows, summary):
 
 
 def pipeline_figure(rows):
-    """Wall and CPU seconds per rule (summed over its jobs), from Snakemake benchmark files."""
+    """Wall and CPU seconds per rule (summed over its jobs), from the jobs' usage TSVs."""
     plt = use_style()
     rules = sorted({r["rule"] for r in rows},
                    key=lambda k: -sum(r["wall_s"] for r in rows if r["rule"] == k))
@@ -189,7 +189,7 @@ def pipeline_figure(rows):
     ax.set_yticks(y, [f"{k} ({j} jobs)" for k, j in zip(rules, jobs)])
     ax.invert_yaxis()
     ax.set_xlabel("seconds, summed over the rule's jobs")
-    ax.set_title(f"pipeline time by rule (Snakemake benchmark files): "
+    ax.set_title(f"pipeline time by rule (each job's own record): "
                  f"{sum(wall):.1f} s wall in total", fontsize=8)
     ax.legend()
     return fig
