@@ -73,6 +73,27 @@ def test_every_dataset_of_a_run_file_has_a_checksum(run_file):
             assert d.fletcher32 or d.size == 0, d.name
 
 
+@pytest.mark.parametrize("extra", [
+    dict(),
+    dict(moment_of_inertia=0.5, roughness=0.0),
+    dict(geometry="random", boundary="periodic", area_fraction=0.05, record_pressure=False),
+])
+def test_the_digest_written_is_that_of_the_attributes_read_back(tmp_path, extra):
+    """write_run computes the attributes' digest from the values it writes; it equals the
+    digest of the attributes as h5py reads them back (walls with pressure and pairs, rough
+    disks, a periodic box), and a changed attribute no longer matches it."""
+    import h5py
+
+    from edmd.io import DIGEST_ATTR, attrs_digest
+
+    path = tmp_path / "run.h5"
+    edmd.simulate(RunSpec(**{**SPEC, **extra}), out=path)
+    with h5py.File(path, "a") as f:
+        assert f.attrs[DIGEST_ATTR] == attrs_digest(f)
+        f["counters"].attrs["disk_collisions"] = f["counters"].attrs["disk_collisions"] + 1
+        assert f.attrs[DIGEST_ATTR] != attrs_digest(f)
+
+
 def test_plausible_doubles_over_a_run_file_are_refused_naming_the_command(run_file, tmp_path):
     """A case that was tried: plausible doubles over a few KB in the middle of a run file
     changed the claims with exit code 0. Now the read fails naming the file and how to redo

@@ -60,22 +60,40 @@ def attrs_digest(f, root: dict | None = None) -> str:
     a run file's are datasets without any)."""
     from h5py import h5o
 
-    h = hashlib.sha256()
+    with_attrs = []
+    h5o.visit(f.id, lambda name, info: with_attrs.append(name) if info.num_attrs else None,
+              info=True)
+    objects = [("/", attrs_of(f) if root is None else root)]
+    objects += [(name.decode(), attrs_of(f[name])) for name in with_attrs]
+    return _digest(objects)
 
-    def add(name, attrs):
+
+def _digest(objects) -> str:
+    """attrs_digest of [(object name, {attribute: value})], the root first and then the
+    others in HDF5's visit order (depth first, names in increasing order)."""
+    h = hashlib.sha256()
+    for name, attrs in objects:
         for key in sorted(attrs):
             if key != DIGEST_ATTR:
                 value = attrs[key]
                 value = value.tolist() if hasattr(value, "tolist") else value
                 h.update(repr((name, key, value)).encode())
-
-    add("/", attrs_of(f) if root is None else root)
-    with_attrs = []
-    h5o.visit(f.id, lambda name, info: with_attrs.append(name) if info.num_attrs else None,
-              info=True)
-    for name in with_attrs:
-        add(name.decode(), attrs_of(f[name]))
     return h.hexdigest()
+
+
+def _write_attrs(f, objects: dict) -> str:
+    """Write {object name: {attribute: value}} ("/" the root) and return their attrs_digest,
+    computed from the values as they read back (numpy's conversion of each), not by reading
+    the file again: that cost a sixth of writing a run file."""
+    for name, attrs in objects.items():
+        target = f.attrs if name == "/" else f[name].attrs
+        for key, value in attrs.items():
+            target[key] = value
+    ordered = sorted((name for name in objects if name != "/" and objects[name]),
+                     key=lambda name: tuple(name.split("/")))
+    read_back = [(name, {k: np.asarray(v) for k, v in objects[name].items()})
+                 for name in ["/", *ordered]]
+    return _digest(read_back)
 
 
 def regenerate_hint(path, spec_json=None) -> str:
@@ -167,8 +185,7 @@ def write_run(path, run: Run) -> None:
     tmp = path.with_name(path.name + ".part")
     s = run.spec
     with removed_on_failure(tmp), h5py.File(tmp, "w", track_order=True, libver=LIBVER) as f:
-        a = f.attrs
-        a["spec"] = s.to_json()
+        a = {"spec": s.to_json()}
         for key in ("geometry", "boundary", "phi", "tangential_restitution",
                     "normal_restitution", "seed", "count_walls", "moment_of_inertia"):
             a[key] = getattr(s, key)
@@ -179,8 +196,8 @@ def write_run(path, run: Run) -> None:
         a["box_height"] = run.box_height
         a["area_fraction"] = run.n_disks * np.pi / (run.box_width * run.box_height)
         a["edmd_version"] = __version__
-        for key, value in run.attrs.items():
-            a[key] = value
+        a.update(run.attrs)
+        groups = {}
         write_dataset(f, "initial/positions", run.initial_positions)
         write_dataset(f, "initial/velocities", run.initial_velocities)
         if run.final_positions is not None:
@@ -190,7 +207,7 @@ def write_run(path, run: Run) -> None:
                 write_dataset(f, "final/w", run.final_w)
         if run.log_E is not None:
             write_dataset(f, "energy/log_E", run.log_E)
-            f["energy"].attrs["stride"] = run.energy_stride
+            groups["energy"] = {"stride": run.energy_stride}
             if run.log_E_rot is not None:
                 write_dataset(f, "energy/log_E_rot", run.log_E_rot)
         if run.snapshots is not None:
@@ -205,15 +222,14 @@ def write_run(path, run: Run) -> None:
                 write_dataset(g, key, getattr(run.traces, key))
         if run.pairs is not None:
             write_dataset(f, "collisions/pairs", run.pairs)
-        c = f.create_group("counters")
-        for key, value in run.counters.items():
-            c.attrs[key] = value
+        f.create_group("counters")
+        groups["counters"] = dict(run.counters)
         if run.pressure is not None:
-            p = f.create_group("pressure")
-            for key, value in run.pressure.items():
-                p.attrs[key] = value
+            f.create_group("pressure")
+            groups["pressure"] = dict(run.pressure)
         a["complete"] = True
-        a[DIGEST_ATTR] = attrs_digest(f)
+        digest = _write_attrs(f, {"/": a, **groups})
+        f.attrs[DIGEST_ATTR] = digest
     durable_replace(tmp, path)
 
 

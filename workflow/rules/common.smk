@@ -100,14 +100,16 @@ FIGURE_NAMES = [
 # Which ready job Snakemake starts first when cores are short (higher first): the
 # simulations gate everything, the energy series (dissipation) gates three analyses, the
 # longest single-core jobs start before the short ones (the figures that read no analysis
-# among them), so that all are done when the figures, which take every core, can start.
+# among them: about 2 s, against 3.5, 2 and 1.4 s for the single-disk and energy spectra
+# and the PDFs of the paper's config), so that all are done together when the figures,
+# which take every core, can start.
 PRIORITY = {
     "simulate": 50,
     "dissipation": 40,
     "single_disk_spectrum": 30,
     "displacement_field": 30,
+    "energy_spectrum": 27,
     "figures_without_inputs": 25,
-    "energy_spectrum": 20,
     "velocity_pdf": 20,
     "claims": 15,
     "figures": 10,
