@@ -369,7 +369,8 @@ def test_a_failing_late_rule_leaves_earlier_results_intact(pipeline):
         assert result.returncode != 0
         assert "claims" in result.stderr
         after = fingerprint(work / "results")
-        claims = {"tables/claims.csv", "tables/claims.md"}
+        # The failing job's outputs: the tables and its own usage record.
+        claims = {"tables/claims.csv", "tables/claims.md", "benchmarks/claims/all.tsv"}
         for path, print_ in before.items():
             if path in claims or path.startswith("logs/"):
                 continue
