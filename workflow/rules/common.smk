@@ -99,10 +99,10 @@ FIGURE_NAMES = [
 
 # Which ready job Snakemake starts first when cores are short (higher first): the
 # simulations gate everything, the energy series (dissipation) gates three analyses, the
-# longest single-core jobs start before the short ones (the figures that read no analysis
-# among them: about 2 s, against 3.5, 2 and 1.4 s for the single-disk and energy spectra
-# and the PDFs of the paper's config), so that all are done together when the figures,
-# which take every core, can start.
+# longest single-core jobs start before the short ones (the single-disk and energy spectra,
+# then the figures that read no analysis, then the PDFs; their times on the paper's config
+# are in results/benchmarks/rule_times.csv), so that all are done together when the
+# figures, which take every core, can start.
 PRIORITY = {
     "simulate": 50,
     "dissipation": 40,

@@ -155,7 +155,8 @@ def relocate_legend(ax, renderer) -> bool:
 
     legend = ax.get_legend()
     frame = ax.get_window_extent(renderer)
-    placed = {code: name for name, code in Legend.codes.items()}.get(legend._loc)
+    names = {code: name for name, code in Legend.codes.items()}
+    placed = names.get(getattr(legend, "_loc", None))  # None: a loc given as coordinates
     if placed is None or legend.get_bbox_to_anchor().bounds != ax.bbox.bounds:
         return False
     side = placed.split()[0]

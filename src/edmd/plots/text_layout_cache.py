@@ -20,6 +20,9 @@ LAYOUT_CACHE = 4096  # layouts kept; the seven figures of a figure job make abou
 _STYLE_KEYS = ("font.family", "font.sans-serif", "font.serif", "font.monospace",
                "mathtext.fontset", "mathtext.default", "text.hinting", "text.hinting_factor",
                "text.parse_math", "text.usetex")
+# The private state of a Text that its layout reads (checked before the cache goes in).
+_TEXT_STATE = ("_fontproperties", "_linespacing", "_horizontalalignment",
+               "_verticalalignment", "_parse_math", "_get_multialignment")
 
 
 def _renderer_kind(renderer):
@@ -36,14 +39,17 @@ def share_text_layouts() -> bool:
     current = Text._get_layout
     if getattr(current, "shared_cache", None) is not None:
         return True
-    if list(inspect.signature(current).parameters) != ["self", "renderer"]:
+    probe = Text()
+    if (list(inspect.signature(current).parameters) != ["self", "renderer"]
+            or not all(hasattr(probe, name) for name in _TEXT_STATE)):
         return False
+    style_keys = [key for key in _STYLE_KEYS if key in mpl.rcParams]
     layouts = {}
 
     def _get_layout(self, renderer):
         if self.get_wrap():
             return current(self, renderer)
-        style = tuple(str(mpl.rcParams[key]) for key in _STYLE_KEYS)
+        style = tuple(str(mpl.rcParams[key]) for key in style_keys)
         key = (_renderer_kind(renderer), getattr(renderer, "dpi", None),
                self.get_figure(root=True).dpi, self.get_text(), self._fontproperties,
                self.get_usetex(), self._linespacing, self._get_multialignment(),
