@@ -3,15 +3,8 @@
 
 from edmd.analysis.pdf import pdf_protocol
 from edmd.analysis.rows import pdf_row
-from script_common import (
-    load_npz,
-    load_runs,
-    record_usage,
-    redirect_output,
-    save_npz,
-    scene_file,
-    write_csv,
-)
+from script_common import load_npz, load_runs, redirect_output, save_npz, scene_file, write_csv
+from script_common import record_usage
 
 NPZ = ("v", "density", "error", "density_normalised", "error_normalised", "gauss_sigma",
        "exp_b", "gauss_sigma_normalised", "exp_b_normalised", "kurtosis_pooled",
