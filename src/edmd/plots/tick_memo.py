@@ -34,7 +34,10 @@ def ticks_computed_once():
     last = {}  # axis -> (state, ticks to draw)
 
     def update_ticks(self):
-        state = _state(self)
+        try:
+            state = _state(self)
+        except AttributeError:  # an axis of another kind: computed every time, as before
+            return compute(self)
         found = last.get(self)
         if found is not None and found[0] == state:
             return list(found[1])
