@@ -192,19 +192,19 @@ def clear_legends(fig, engine=None, step: float = 0.06, max_steps: int = 60) -> 
             legend = ax.get_legend()
             if legend is None:
                 continue
-            if legend_overlaps(ax, renderer) and relocate_legend(ax, renderer):
+            if not legend_overlaps(ax, renderer) or relocate_legend(ax, renderer):
                 continue
             frame = ax.get_window_extent(renderer)
             upper = legend.get_window_extent(renderer).y0 > frame.y0 + 0.5 * frame.height
             scale = ax.yaxis.get_transform()
+            moved = True
             for _ in range(max_steps):
-                if not legend_overlaps(ax, renderer):
-                    break
                 lo, hi = scale.transform(ax.get_ylim())
                 widen = step * (hi - lo)
                 lo, hi = (lo, hi + widen) if upper else (lo - widen, hi)
                 ax.set_ylim(scale.inverted().transform([lo, hi]))
-                moved = True
+                if not legend_overlaps(ax, renderer):
+                    break
         if not moved:
             break
         bbox = _layout(fig, engine)
