@@ -51,18 +51,18 @@ def share_text_layouts() -> bool:
             return current(self, renderer)
         style = tuple(str(mpl.rcParams[key]) for key in style_keys)
         key = (_renderer_kind(renderer), getattr(renderer, "dpi", None),
-               self.get_figure(root=True).dpi, self.get_text(), self._fontproperties,
-               self.get_usetex(), self._linespacing, self._get_multialignment(),
-               self.get_rotation(), self.get_rotation_mode(), self._horizontalalignment,
+               self.get_figure(root=True).dpi, self.get_text(), self.get_usetex(),
+               self._linespacing, self._get_multialignment(), self.get_rotation(),
+               self.get_rotation_mode(), self._horizontalalignment,
                self._verticalalignment, self._parse_math, style)
-        found = layouts.get(key)
+        found = layouts.get((key, self._fontproperties))
         if found is None:
             if len(layouts) >= LAYOUT_CACHE:
                 layouts.clear()
             bbox, lines, corner = current(self, renderer)
-            # Keyed on a copy: FontProperties is mutable and hashes by its state.
-            key = key[:4] + (self._fontproperties.copy(),) + key[5:]
-            found = layouts[key] = (bbox.frozen(), tuple(lines), corner)
+            # Stored under a copy: FontProperties is mutable and hashes by its state.
+            found = layouts[key, self._fontproperties.copy()] = (bbox.frozen(), tuple(lines),
+                                                                 corner)
         bbox, lines, corner = found
         return bbox.frozen(), list(lines), corner
 
