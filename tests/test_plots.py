@@ -203,10 +203,22 @@ def test_math_parsed_once_for_all_renderers_and_files_unchanged(tmp_path):
     assert blobs[0] == blobs[1]
 
 
+def _saved_figure_bytes(tmp_path, seed):
+    """{figure: [PDF bytes, PNG bytes]} of every synthetic figure, saved with `save`."""
+    import matplotlib.pyplot as plt
+
+    saved = {}
+    for name, fig in _figures(np.random.default_rng(seed)).items():
+        paths = [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"]
+        save(fig, paths)
+        plt.close(fig)
+        saved[name] = [p.read_bytes() for p in paths]
+    return saved
+
+
 def test_shared_text_layouts_leave_every_figure_byte_identical(tmp_path):
     """Every figure, drawn with the process-wide text layout cache and with matplotlib's
     own layout, gives the same PDF and PNG bytes."""
-    import matplotlib.pyplot as plt
     from matplotlib.text import Text
 
     from edmd.plots import use_style
@@ -214,19 +226,14 @@ def test_shared_text_layouts_leave_every_figure_byte_identical(tmp_path):
     use_style()
     shared = Text._get_layout
     assert shared.shared_cache is not None
-    blobs = {}
     try:
-        for cached in (shared, shared.replaced):
-            Text._get_layout = cached
-            shared.shared_cache.clear()
-            for name, fig in _figures(np.random.default_rng(5)).items():
-                paths = [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"]
-                save(fig, paths)
-                plt.close(fig)
-                blobs.setdefault(name, []).append([p.read_bytes() for p in paths])
+        shared.shared_cache.clear()
+        cached = _saved_figure_bytes(tmp_path, seed=5)
+        Text._get_layout = shared.replaced
+        own = _saved_figure_bytes(tmp_path, seed=5)
     finally:
         Text._get_layout = shared
-    assert all(a == b for a, b in blobs.values()), [n for n, (a, b) in blobs.items() if a != b]
+    assert cached == own, [name for name in own if cached[name] != own[name]]
 
 
 def test_shared_text_layout_follows_every_change_of_a_text():
@@ -266,19 +273,12 @@ def test_ticks_computed_once_leave_every_figure_byte_identical(tmp_path, monkeyp
     matplotlib computing them at every request gives the same PDF and PNG bytes."""
     import contextlib
 
-    import matplotlib.pyplot as plt
-
     from edmd.plots import tick_memo
 
-    blobs = {}
-    for memo in (tick_memo.ticks_computed_once, contextlib.nullcontext):
-        monkeypatch.setattr(tick_memo, "ticks_computed_once", memo)
-        for name, fig in _figures(np.random.default_rng(6)).items():
-            paths = [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"]
-            save(fig, paths)
-            plt.close(fig)
-            blobs.setdefault(name, []).append([p.read_bytes() for p in paths])
-    assert all(a == b for a, b in blobs.values()), [n for n, (a, b) in blobs.items() if a != b]
+    memo = _saved_figure_bytes(tmp_path, seed=6)
+    monkeypatch.setattr(tick_memo, "ticks_computed_once", contextlib.nullcontext)
+    every_request = _saved_figure_bytes(tmp_path, seed=6)
+    assert memo == every_request, [n for n in memo if memo[n] != every_request[n]]
 
 
 def test_ticks_computed_once_follow_every_change_of_an_axis():
