@@ -60,33 +60,38 @@ def fit_lorentzian(f, P, P_err=None, fmin=None, fmax=None) -> dict:
     Log space because a periodogram's relative error is the same at every frequency, so
     equal weights in log P are the right ones (given `P_err`, weights 1/(P_err/P)^2 and an
     absolute error scale are used instead). Errors: sqrt of the diagonal of the fit
-    covariance (scipy.optimize.curve_fit, parameters log A and log tau, propagated); a
+    covariance (`least_squares.covariance`, parameters log A and log tau, propagated); a
     taper correlates neighbouring frequencies, so treat it as somewhat low.
     A is the geometric-mean amplitude: low by ~1/(2K) for a mean of K periodograms;
     tau is unaffected. Returns dict: tau, tau_err, A, A_err, n_points, rms_log_residual.
     """
-    from scipy.optimize import curve_fit  # lazy: keep package import cheap
-
+    from .least_squares import covariance, levenberg_marquardt
     from .spectra import fit_range
 
     f, P, keep = fit_range(f, P, fmin, fmax)
     fk, lp = f[keep], np.log(P[keep])
     if fk.size < 3:
         raise ValueError("need at least 3 positive frequencies to fit a Lorentzian")
+    weight = (np.ones(fk.size) if P_err is None
+              else P[keep] / np.asarray(P_err, dtype=float)[keep])
 
-    def model(freq, log_A, log_tau):
-        return log_A - np.log1p((2.0 * np.pi * freq * np.exp(log_tau)) ** 2)
+    def model(log_A, log_tau):
+        return log_A - np.log1p((2.0 * np.pi * fk * np.exp(log_tau)) ** 2)
+
+    def jacobian(p):
+        x2 = (2.0 * np.pi * fk * np.exp(p[1])) ** 2
+        return weight[:, None] * np.stack([np.ones_like(fk), -2.0 * x2 / (1.0 + x2)], axis=1)
 
     # Start: plateau from the lowest frequencies, corner where P falls to half of it.
     A0 = np.exp(np.mean(lp[: max(3, fk.size // 50)]))
     below = np.nonzero(lp < np.log(A0 / 2.0))[0]
     f_half = fk[below[0]] if below.size else fk[-1]
     p0 = (np.log(A0), np.log(1.0 / (2.0 * np.pi * f_half)))
-    sigma = None if P_err is None else np.asarray(P_err, dtype=float)[keep] / P[keep]
-    popt, pcov = curve_fit(model, fk, lp, p0=p0, sigma=sigma, absolute_sigma=P_err is not None)
+    fit = levenberg_marquardt(lambda p: weight * (model(*p) - lp), jacobian, p0)
+    popt, pcov = fit.p, covariance(fit, absolute_sigma=P_err is not None)
     A, tau = np.exp(popt)
     err = np.sqrt(np.diag(pcov))
-    resid = lp - model(fk, *popt)
+    resid = lp - model(*popt)
     return {
         "tau": float(tau),
         "tau_err": float(tau * err[1]),
@@ -175,33 +180,62 @@ def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
     two. `lags` in time units, `acf` the series-averaged C (C(0) = 1); fit up to `max_lag`
     (default: all lags). Returns dict: tau_fast, tau_slow, slow_weight, rms_residual
     (NaNs if the fit fails).
+
+    Levenberg-Marquardt (`least_squares`) from tau_fast = half the 1/e time, tau_slow =
+    10 tau_fast, w = 0.3. The fit is local: a measured autocorrelation close to one
+    exponential has several nearby minima of similar cost, and which one is found depends
+    on the start (so w of such a series is uncertain beyond its error bar). One exponential
+    has two equal forms, w = 0 with tau_fast its time and w = 1 with tau_slow its time;
+    the second is reported as the first, and with w = 0 tau_slow as 2 tau_fast, the least
+    it may be.
     """
-    from scipy.optimize import curve_fit
+    from .least_squares import levenberg_marquardt
 
     t = np.asarray(lags, dtype=float)
     c = np.asarray(acf, dtype=float)
     if max_lag is not None:
         c, t = c[t <= max_lag], t[t <= max_lag]
+    nan = float("nan")
+    failed = {"tau_fast": nan, "tau_slow": nan, "slow_weight": nan, "rms_residual": nan}
+    if t.size < 4 or not np.all(np.isfinite(c)):
+        return failed
 
     def model(x, log_t1, log_dt, w):
         t1 = np.exp(log_t1)
         return (1.0 - w) * np.exp(-x / t1) + w * np.exp(-x / (t1 * (2.0 + np.exp(log_dt))))
 
+    def jacobian(p):
+        t1, stretch, w = np.exp(p[0]), np.exp(p[1]), p[2]
+        t2 = t1 * (2.0 + stretch)
+        e1, e2 = np.exp(-t / t1), np.exp(-t / t2)
+        fast, slow = e1 * t / t1, e2 * t / t2  # d e / d log t of each exponential
+        return np.stack([(1.0 - w) * fast + w * slow, w * slow * stretch / (2.0 + stretch),
+                         e2 - e1], axis=1)
+
     below = np.nonzero(c < np.exp(-1.0))[0]
     t_e = t[below[0]] if below.size else t[-1]
-    try:
-        popt, _ = curve_fit(model, t, c, p0=(np.log(0.5 * t_e + 1e-12), np.log(8.0), 0.3),
-                            bounds=([-np.inf, -np.inf, 0.0], [np.inf, np.inf, 1.0]))
-    except (RuntimeError, ValueError):
-        nan = float("nan")
-        return {"tau_fast": nan, "tau_slow": nan, "slow_weight": nan, "rms_residual": nan}
-    t1 = np.exp(popt[0])
-    t2 = t1 * (2.0 + np.exp(popt[1]))
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
+        try:
+            fit = levenberg_marquardt(lambda p: model(t, *p) - c, jacobian,
+                                      (np.log(0.5 * t_e + 1e-12), np.log(8.0), 0.3),
+                                      lower=(-np.inf, -np.inf, 0.0), upper=(np.inf, np.inf, 1.0))
+        except (RuntimeError, ValueError, np.linalg.LinAlgError):
+            return failed
+    t1 = float(np.exp(fit.p[0]))
+    with np.errstate(over="ignore"):
+        t2 = float(t1 * (2.0 + np.exp(fit.p[1])))
+    weight = float(fit.p[2])
+    if weight >= 1.0:  # one exponential of time t2: its form with w = 0
+        t1, weight = t2, 0.0
+    if weight <= 0.0:  # no slow part: tau_slow is any time >= 2 tau_fast, the least is given
+        t2 = 2.0 * t1
+    if not (np.isfinite(t1) and np.isfinite(t2)):
+        return failed
     return {
-        "tau_fast": float(t1),
-        "tau_slow": float(t2),
-        "slow_weight": float(popt[2]),
-        "rms_residual": float(np.sqrt(np.mean((c - model(t, *popt)) ** 2))),
+        "tau_fast": t1,
+        "tau_slow": t2,
+        "slow_weight": weight,
+        "rms_residual": float(np.sqrt(fit.cost / t.size)),
     }
 
 
