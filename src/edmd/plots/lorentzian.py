@@ -14,6 +14,7 @@ def lorentzian_figure(rows):
     plt = use_style()
     fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.3), squeeze=False)
     for k, (ax, row) in enumerate(zip(axes[0], rows)):
+        low = min(float(np.min(np.asarray(row[role]["power"])[1:])) for role in row)
         for role, colour in (("paper", "C0"), ("control", "C1")):
             s = row[role]
             f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
@@ -28,6 +29,7 @@ def lorentzian_figure(rows):
         ax.set_xlabel("$f$ (1 / collision)")
         ax.set_ylabel(r"$S_{u_x}(f)$, $u_x = v_x / \sqrt{E(n)/N}$")
         ax.set_title(describe_pair(row["paper"]["info"], row["control"]["info"]), fontsize=7.5)
+        ax.set_ylim(bottom=0.1 * low)  # room for the legend below the high-frequency tail
         ax.legend(loc="lower left", fontsize=6.5)
         panel_label(ax, "abcd"[k])
     fig.suptitle(r"Fig. S1  Power spectrum of one disk's $v_x$ over the instantaneous rms: "

@@ -42,6 +42,7 @@ def _energies(ax, energies):
 
 
 def _spectra(ax, spectra):
+    low = min(float(np.min(np.asarray(s["power"])[1:])) for s in spectra)
     for s in spectra:
         f, p = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, p, color=s["colour"], lw=0.8,
@@ -50,6 +51,7 @@ def _spectra(ax, spectra):
     ax.loglog(f, 3 * p[0] * (f / f[0]) ** -2.0, "k:", lw=0.8, label="$1/f^2$")
     ax.set_xlabel("$f$ (1 / collision)")
     ax.set_ylabel(r"$S_{\tilde E}(f)$")
+    ax.set_ylim(bottom=0.05 * low)  # room for the legend below the high-frequency tail
     ax.legend(fontsize=5.5, loc="lower left")
 
 
@@ -66,7 +68,7 @@ def _pdfs(ax, pdfs):
     ax.semilogy(v, np.exp(-0.5 * v ** 2) / np.sqrt(2 * np.pi), "k:", lw=0.8, label="Gaussian")
     low = min(np.asarray(s["density_normalised"])[np.asarray(s["density_normalised"]) > 0].min()
               for s in pdfs)
-    ax.set_ylim(0.3 * low, 40)  # headroom for the legend above the data
+    ax.set_ylim(0.3 * low, 150)  # headroom for the legend above the data
     ax.set_xlabel(r"$\tilde v_x / \sigma$ (each snapshot over its own rms)")
     ax.set_ylabel(r"PDF of $\tilde v_x$")
     ax.legend(fontsize=5, loc="upper center", ncol=1)

@@ -22,15 +22,21 @@ def spectrum_figure(spectra):
     ncols = min(len(spectra), 2)
     nrows = -(-len(spectra) // ncols)
     fig, axes = plt.subplots(nrows, ncols, figsize=(3.9 * ncols, 3.4 * nrows), squeeze=False)
+    # The drift-aware null's window goes in the suptitle when the panels share it, keeping
+    # the legends short enough for the empty corner below the spectra.
+    windows = {int(s["drift_window"]) for s in spectra.values() if "drift_null_power" in s}
+    shared_window = windows.pop() if len(windows) == 1 else None
     for k, (ax, (label, s)) in enumerate(zip(axes.ravel(), spectra.items())):
         f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, np.asarray(s["null_power"])[1:], color="0.6", lw=0.8,
-                  label=f"shuffled-increment null: {s['null_slope']:.2f} ± "
+                  label=f"shuffled null: {s['null_slope']:.2f} ± "
                         f"{s['null_slope_err']:.2f}")
         if "drift_null_power" in s:
             ax.loglog(f, np.asarray(s["drift_null_power"])[1:], color="C2", lw=0.8, alpha=0.8,
-                      label=f"drift-aware null ({int(s['drift_window'])}-collision windows): "
-                            f"{s['drift_null_slope']:.2f} ± {s['drift_null_slope_err']:.2f}")
+                      label="drift-aware null"
+                            + ("" if shared_window else f" ({int(s['drift_window'])}-collision "
+                                                        "windows)")
+                            + f": {s['drift_null_slope']:.2f} ± {s['drift_null_slope_err']:.2f}")
         ax.loglog(f, P, color="C0", lw=0.8, label=r"$\tilde E$")
         bx, by, be = s["binned_log_f"], s["binned_log_P"], s["binned_err"]
         ax.errorbar(10**bx, 10**by, yerr=np.log(10) * 10**by * be, fmt="o", color="C0",
@@ -44,11 +50,13 @@ def spectrum_figure(spectra):
         ax.set_xlabel("$f$ (1 / collision)")
         ax.set_ylabel(r"$S_{\tilde E}(f)$")
         ax.set_title(describe(s["info"]) + f", transient {int(s['info']['transient'])}")
-        # The spectra fall from the upper left: the upper right is where they leave room.
-        ax.legend(loc="upper right", fontsize=6)
+        # The spectra fall from the upper left: the lower left is where they leave room.
+        ax.legend(loc="lower left", fontsize=6)
         panel_label(ax, "abcd"[k])
     s = next(iter(spectra.values()))
     fig.suptitle(f"Fig. 4  Power spectrum of $\\tilde E$: {s['length']} samples every "
                  f"{s['dt']:g} collisions, averaged over {s['segments']} runs, "
-                 f"{str(s['window']).capitalize()} window")
+                 f"{str(s['window']).capitalize()} window"
+                 + (f"\nnulls: the increments of log E shuffled (shuffled), or shuffled within "
+                    f"{shared_window}-collision windows (drift-aware)" if shared_window else ""))
     return fig
