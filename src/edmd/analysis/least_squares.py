@@ -6,10 +6,10 @@ that fits, more than all of that job's fits together; this is numpy only.
 
 `levenberg_marquardt` minimises |r(p)|^2 with Marquardt's scaled damping (each parameter's
 scale the largest diagonal of J^T J it has had), the damping lowered after each step that
-lowers the cost and raised until one does. Box bounds are
-kept by an active set: a parameter on its bound whose descent direction points out of the
-box is held there for that step, the step of the others is solved without it, and a step
-that would cross a bound is cut back to it. It stops when a step changes no parameter by
+lowers the cost and raised until one does. Box bounds are kept by an active set: a
+parameter on its bound whose descent direction points out of the box is held there for
+that step, the step of the others is solved without it, and a step that would cross a
+bound is cut back to it. It stops when a step changes no parameter by
 more than `xtol` of its size, or lowers the cost by less than `ftol` of it.
 
 `covariance` is the parameters' covariance from the Jacobian at the minimum, as

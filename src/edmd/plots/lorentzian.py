@@ -8,13 +8,18 @@ import numpy as np
 from . import describe_pair, panel_label, use_style
 
 
+def _lowest_positive(power) -> float:
+    power = np.asarray(power)[1:]
+    return float(power[power > 0].min())
+
+
 def lorentzian_figure(rows):
     """rows: list of dicts(paper=spectrum, control=spectrum), one panel per reading.
     A spectrum: f, power, tau, tau_err, A, fit_fmax, series, dt, info."""
     plt = use_style()
     fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.3), squeeze=False)
     for k, (ax, row) in enumerate(zip(axes[0], rows)):
-        low = min(float(np.min(np.asarray(row[role]["power"])[1:])) for role in row)
+        low = min(_lowest_positive(row[role]["power"]) for role in ("paper", "control"))
         for role, colour in (("paper", "C0"), ("control", "C1")):
             s = row[role]
             f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]

@@ -42,7 +42,7 @@ def _energies(ax, energies):
 
 
 def _spectra(ax, spectra):
-    low = min(float(np.min(np.asarray(s["power"])[1:])) for s in spectra)
+    low = min(float(p[p > 0].min()) for p in (np.asarray(s["power"])[1:] for s in spectra))
     for s in spectra:
         f, p = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, p, color=s["colour"], lw=0.8,
