@@ -49,6 +49,9 @@ include: "workflow/rules/sweep_scenes.smk"
 include: "workflow/rules/sweeps.smk"
 
 
+IMPORT_CACHE.save()
+
+
 rule all:
     default_target: True
     input:

@@ -6,6 +6,7 @@ edits one module at a time and asks `snakemake -n` what would rerun. The same up
 copy shows that deleted intermediate results are never taken for up to date.
 """
 
+import json
 import os
 import re
 import shutil
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from edmd.code_deps import package_files_of
+from edmd.code_deps import ImportCache, package_files_of
 from worktree import copy_working_tree
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -63,6 +64,51 @@ def test_relative_and_lazy_imports(tmp_path):
     script.write_text("from edmd import run\n")  # the lazy import comes with the function
     assert "edmd/engine.py" in {str(p.relative_to(tmp_path)) for p in package_files_of(
         script, package_dir=package)}
+
+
+def test_the_import_cache_gives_what_parsing_gives_and_follows_edits(tmp_path):
+    package = tmp_path / "edmd"
+    package.mkdir()
+    (package / "__init__.py").write_text("def run():\n    from .engine import go\n")
+    (package / "engine.py").write_text("from . import util\n")
+    (package / "util.py").write_text("")
+    (package / "extra.py").write_text("")
+    script = tmp_path / "s.py"
+    script.write_text("from edmd import run\n")
+    cache_file = tmp_path / "cache/imports.json"
+
+    def found(cache=None):
+        return {str(p.relative_to(tmp_path))
+                for p in package_files_of(script, package_dir=package, cache=cache)}
+
+    expected = found()
+    assert expected == {"edmd/__init__.py", "edmd/engine.py", "edmd/util.py"}
+    cache = ImportCache(cache_file)
+    assert found(cache) == expected
+    cache.save()
+    # A second run reads every file's imports from the cache, and gives the same files.
+    reread = ImportCache(cache_file)
+    assert set(reread.entries) == {str(script)} | {
+        str(package / f) for f in ("__init__.py", "engine.py", "util.py")}
+    assert found(reread) == expected and not reread.changed
+    # An edited module is parsed again: its new import is found.
+    engine = package / "engine.py"
+    engine.write_text("from . import util\nfrom . import extra\n")
+    os.utime(engine, ns=(OLD * 10**9, OLD * 10**9))
+    assert found(reread) == expected | {"edmd/extra.py"} and reread.changed
+    # A damaged cache, or one written by another version of the parser, is not used.
+    cache_file.write_text('{"parser": "')
+    assert ImportCache(cache_file).entries == {}
+    data = json.loads(json.dumps(dict(parser="another", files=reread.entries)))
+    cache_file.write_text(json.dumps(data))
+    assert ImportCache(cache_file).entries == {}
+    # An entry that lies about a file's imports is believed only for that file's stamp.
+    reread.save()
+    data = json.loads(cache_file.read_text())
+    data["files"][str(engine)]["names"] = []
+    cache_file.write_text(json.dumps(data))
+    engine.write_text("from . import util\nfrom . import extra\n\n")  # new size
+    assert found(ImportCache(cache_file)) == expected | {"edmd/extra.py"}
 
 
 def snakemake(work, *args):

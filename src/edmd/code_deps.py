@@ -10,13 +10,18 @@ files (e.g. a matplotlib style) in its folder. A package `__init__.py` that impo
 inside a function (edmd.simulate) brings those imports only to the files that import that
 function by name: every analysis imports the package, not the engine behind
 `edmd.simulate`.
+
+Parsing the package's files is most of what this costs (0.3 s of every Snakemake start);
+an `ImportCache` keeps each file's imports between runs.
 """
 
 from __future__ import annotations
 
 import ast
 import functools
+import hashlib
 import json
+import os
 from pathlib import Path
 
 PACKAGE = "edmd"
@@ -104,9 +109,64 @@ def _file_imports(path: Path, this: str | None, is_package: bool, stamp: tuple):
     return frozenset(names), lazy
 
 
-def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR) -> list[Path]:
+# Cached imports are those of this version of the parser (this file).
+_PARSER = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
+
+
+class ImportCache:
+    """Each file's imports (`_file_imports`), kept between runs in a JSON file.
+
+    An entry is used only for the same file with the same mtime (ns) and size, read by the
+    same version of this module; anything else, a missing file or one that does not parse
+    as a cache, means parsing the file again. `save` writes the file (atomically, and only
+    if an entry changed); a cache that cannot be written is simply not kept."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        self.entries: dict = {}
+        self.changed = False
+        try:
+            data = json.loads(self.path.read_text())
+            if data.get("parser") == _PARSER and isinstance(data.get("files"), dict):
+                self.entries = data["files"]
+        except (OSError, ValueError, AttributeError):
+            pass
+
+    def imports(self, path: Path, this: str | None, is_package: bool, stamp: tuple):
+        key = str(path)
+        entry = self.entries.get(key)
+        if (isinstance(entry, dict) and entry.get("stamp") == list(stamp)
+                and entry.get("module") == this and entry.get("is_package") == is_package):
+            try:
+                return (frozenset(entry["names"]),
+                        {name: set(found) for name, found in entry["lazy"].items()})
+            except (KeyError, TypeError, AttributeError):
+                pass
+        names, lazy = _file_imports(path, this, is_package, stamp)
+        self.entries[key] = dict(stamp=list(stamp), module=this, is_package=is_package,
+                                 names=sorted(names),
+                                 lazy={name: sorted(found) for name, found in lazy.items()})
+        self.changed = True
+        return names, lazy
+
+    def save(self) -> None:
+        if not self.changed:
+            return
+        tmp = self.path.with_name(f"{self.path.name}.{os.getpid()}.tmp")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            tmp.write_text(json.dumps(dict(parser=_PARSER, files=self.entries)))
+            os.replace(tmp, self.path)
+            self.changed = False
+        except OSError:
+            tmp.unlink(missing_ok=True)
+
+
+def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR,
+                     cache: ImportCache | None = None) -> list[Path]:
     """Sorted files (package modules, their packages' __init__.py and data files, helper
-    modules beside the scripts) that the scripts import, directly or not."""
+    modules beside the scripts) that the scripts import, directly or not. `cache`: an
+    ImportCache to take each file's imports from (and to add them to)."""
     package_dir = Path(package_dir).resolve()
     todo = [Path(s).resolve() for s in scripts]
     helpers_dirs = {p.parent for p in todo}
@@ -124,8 +184,9 @@ def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR) -> list[Path]:
             this = _module_name(item, package_dir)
             is_package = item.name == "__init__.py"
             stat = item.stat()
-            names, functions = _file_imports(item, this, is_package,
-                                             (stat.st_mtime_ns, stat.st_size))
+            stamp = (stat.st_mtime_ns, stat.st_size)
+            names, functions = (cache.imports if cache is not None else _file_imports)(
+                item, this, is_package, stamp)
             names = set(names)
             if is_package and this:
                 lazy[this] = functions

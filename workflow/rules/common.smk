@@ -132,7 +132,10 @@ def release_exit_timers(log):
 # The code trigger does not see modules a script imports: each rule lists, as inputs, the
 # package files its script imports, read from the import graph (edmd.code_deps). Editing a
 # module reruns exactly the rules whose scripts reach it.
-from edmd.code_deps import package_files_of
+from edmd.code_deps import ImportCache, package_files_of
+
+# Each file's imports, kept between runs (saved by the Snakefile once every rule is read).
+IMPORT_CACHE = ImportCache(os.path.join(".snakemake", "edmd", "imports.json"))
 
 
 def code_of(*scripts):
@@ -141,7 +144,9 @@ def code_of(*scripts):
     here = os.path.join(workflow.basedir, "workflow", "scripts")
     package = os.path.join(workflow.basedir, "src", "edmd")
     files = package_files_of(
-        *(os.path.join(here, s) for s in scripts), package_dir=package
+        *(os.path.join(here, s) for s in scripts),
+        package_dir=package,
+        cache=IMPORT_CACHE,
     )
     return [os.path.relpath(f, workflow.basedir) for f in files]
 
