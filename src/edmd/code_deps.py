@@ -49,6 +49,11 @@ def _module_file(name: str, package_dir: Path) -> Path | None:
     return None
 
 
+@functools.lru_cache(maxsize=None)  # one listing per folder while the Snakefile is read
+def _data_files(folder: Path) -> tuple[Path, ...]:
+    return tuple(f for f in folder.iterdir() if f.suffix in DATA_SUFFIXES)
+
+
 def _module_name(path: Path, package_dir: Path) -> str | None:
     try:
         rel = path.relative_to(package_dir)
@@ -124,6 +129,7 @@ class ImportCache:
     def __init__(self, path):
         self.path = Path(path)
         self.entries: dict = {}
+        self._read: dict = {}  # entries already turned into sets, for this process
         self.changed = False
         try:
             data = json.loads(self.path.read_text())
@@ -134,12 +140,17 @@ class ImportCache:
 
     def imports(self, path: Path, this: str | None, is_package: bool, stamp: tuple):
         key = str(path)
+        known = self._read.get(key)
+        if known is not None and known[0] == (this, is_package, stamp):
+            return known[1]
         entry = self.entries.get(key)
         if (isinstance(entry, dict) and entry.get("stamp") == list(stamp)
                 and entry.get("module") == this and entry.get("is_package") == is_package):
             try:
-                return (frozenset(entry["names"]),
-                        {name: set(found) for name, found in entry["lazy"].items()})
+                found = (frozenset(entry["names"]),
+                         {name: set(names) for name, names in entry["lazy"].items()})
+                self._read[key] = ((this, is_package, stamp), found)
+                return found
             except (KeyError, TypeError, AttributeError):
                 pass
         names, lazy = _file_imports(path, this, is_package, stamp)
@@ -216,5 +227,5 @@ def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR,
                 todo.append(target)
     for module in list(found):
         if module.is_relative_to(package_dir):
-            found.update(f for f in module.parent.iterdir() if f.suffix in DATA_SUFFIXES)
+            found.update(_data_files(module.parent))
     return sorted(found - {Path(s).resolve() for s in scripts})
