@@ -22,6 +22,7 @@ import functools
 import hashlib
 import json
 import os
+import tempfile
 from pathlib import Path
 
 PACKAGE = "edmd"
@@ -163,14 +164,17 @@ class ImportCache:
     def save(self) -> None:
         if not self.changed:
             return
-        tmp = self.path.with_name(f"{self.path.name}.{os.getpid()}.tmp")
-        try:
+        tmp = None
+        try:  # a temporary file of its own (cluster jobs share the folder), then renamed
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            tmp.write_text(json.dumps(dict(parser=_PARSER, files=self.entries)))
+            fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name + ".")
+            with os.fdopen(fd, "w") as out:
+                json.dump(dict(parser=_PARSER, files=self.entries), out)
             os.replace(tmp, self.path)
             self.changed = False
         except OSError:
-            tmp.unlink(missing_ok=True)
+            if tmp is not None:
+                Path(tmp).unlink(missing_ok=True)
 
 
 def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR,
