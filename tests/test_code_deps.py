@@ -45,14 +45,21 @@ def test_the_import_graph_of_scripts():
     assert "src/edmd/analysis/billiard.py" in figures and "src/edmd/geometry.py" in figures
 
 
+def small_package(root, **extra):
+    """A package edmd under root: a lazy import in __init__, engine -> util, and `extra`
+    files (name with "/" for subpackages: text)."""
+    package = root / "edmd"
+    files = {"__init__.py": "def run():\n    from .engine import go\n",
+             "engine.py": "from . import util\n", "util.py": "", **extra}
+    for name, text in files.items():
+        (package / name).parent.mkdir(parents=True, exist_ok=True)
+        (package / name).write_text(text)
+    return package
+
+
 def test_relative_and_lazy_imports(tmp_path):
-    package = tmp_path / "edmd"
-    (package / "sub").mkdir(parents=True)
-    (package / "__init__.py").write_text("def run():\n    from .engine import go\n")
-    (package / "engine.py").write_text("from . import util\n")
-    (package / "util.py").write_text("")
-    (package / "sub/__init__.py").write_text("from ..util import x\n")
-    (package / "sub/leaf.py").write_text("def f():\n    from edmd import engine\n")
+    package = small_package(tmp_path, **{"sub/__init__.py": "from ..util import x\n",
+                                         "sub/leaf.py": "def f():\n    from edmd import engine\n"})
     script = tmp_path / "s.py"
     script.write_text("from edmd.sub import leaf\n")
     found = {str(p.relative_to(tmp_path)) for p in package_files_of(script, package_dir=package)}
@@ -67,12 +74,7 @@ def test_relative_and_lazy_imports(tmp_path):
 
 
 def test_the_import_cache_gives_what_parsing_gives_and_follows_edits(tmp_path):
-    package = tmp_path / "edmd"
-    package.mkdir()
-    (package / "__init__.py").write_text("def run():\n    from .engine import go\n")
-    (package / "engine.py").write_text("from . import util\n")
-    (package / "util.py").write_text("")
-    (package / "extra.py").write_text("")
+    package = small_package(tmp_path, **{"extra.py": ""})
     script = tmp_path / "s.py"
     script.write_text("from edmd import run\n")
     cache_file = tmp_path / "cache/imports.json"
