@@ -269,6 +269,13 @@ def figure_text(fig) -> str:
     return "\n".join(line for line in lines if line)
 
 
+def lowest_positive(*arrays) -> float:
+    """The smallest positive value of the arrays: where a log axis that shows them starts."""
+    import numpy as np
+
+    return float(min(a[a > 0].min() for a in map(np.asarray, arrays)))
+
+
 def panel_label(ax, letter: str):
     """(a), (b), ... just outside the top-left corner, clear of the data, and raised by a
     tick label's size so a tick label at the top of the axis (Fig. 3's 2.5, or a 10^k with

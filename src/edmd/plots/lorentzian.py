@@ -5,12 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import describe_pair, panel_label, use_style
-
-
-def _lowest_positive(power) -> float:
-    power = np.asarray(power)[1:]
-    return float(power[power > 0].min())
+from . import describe_pair, lowest_positive, panel_label, use_style
 
 
 def lorentzian_figure(rows):
@@ -19,7 +14,7 @@ def lorentzian_figure(rows):
     plt = use_style()
     fig, axes = plt.subplots(1, len(rows), figsize=(3.6 * len(rows), 3.3), squeeze=False)
     for k, (ax, row) in enumerate(zip(axes[0], rows)):
-        low = min(_lowest_positive(row[role]["power"]) for role in ("paper", "control"))
+        low = lowest_positive(*(np.asarray(row[r]["power"])[1:] for r in ("paper", "control")))
         for role, colour in (("paper", "C0"), ("control", "C1")):
             s = row[role]
             f, P = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import describe_pair, panel_label, use_style
+from . import describe_pair, lowest_positive, panel_label, use_style
 
 
 def _gauss(v, sigma):
@@ -31,8 +31,7 @@ def _panel(ax, paper, control, suffix, title):
                 label=f"Gaussian fit ({e})")
     ax.semilogy(fine, _laplace(fine, paper["exp_b" + suffix]), color="k", lw=0.7,
                 label=f"exponential fit ({e})")
-    positive = np.asarray(paper["density" + suffix])
-    ax.set_ylim(0.3 * positive[positive > 0].min(), 60)  # headroom for the legend
+    ax.set_ylim(0.3 * lowest_positive(paper["density" + suffix]), 60)  # room for the legend
     ax.set_xlabel(r"$\tilde v_x / \sigma$")
     ax.set_ylabel(r"PDF of $\tilde v_x$")
     ax.set_title(title)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import panel_label, use_style
+from . import lowest_positive, panel_label, use_style
 
 
 def label_of(info: dict) -> str:
@@ -42,7 +42,7 @@ def _energies(ax, energies):
 
 
 def _spectra(ax, spectra):
-    low = min(float(p[p > 0].min()) for p in (np.asarray(s["power"])[1:] for s in spectra))
+    low = lowest_positive(*(np.asarray(s["power"])[1:] for s in spectra))
     for s in spectra:
         f, p = np.asarray(s["f"])[1:], np.asarray(s["power"])[1:]
         ax.loglog(f, p, color=s["colour"], lw=0.8,
@@ -66,8 +66,7 @@ def _pdfs(ax, pdfs):
                           f"kurtosis {float(s['kurtosis_normalised']):.2f} ± "
                           f"{float(s['kurtosis_normalised_err']):.2f}")
     ax.semilogy(v, np.exp(-0.5 * v ** 2) / np.sqrt(2 * np.pi), "k:", lw=0.8, label="Gaussian")
-    low = min(np.asarray(s["density_normalised"])[np.asarray(s["density_normalised"]) > 0].min()
-              for s in pdfs)
+    low = lowest_positive(*(s["density_normalised"] for s in pdfs))
     ax.set_ylim(0.3 * low, 150)  # headroom for the legend above the data
     ax.set_xlabel(r"$\tilde v_x / \sigma$ (each snapshot over its own rms)")
     ax.set_ylabel(r"PDF of $\tilde v_x$")
