@@ -130,7 +130,7 @@ class ImportCache:
     def __init__(self, path):
         self.path = Path(path)
         self.entries: dict = {}
-        self._read: dict = {}  # entries already turned into sets, for this process
+        self._read: dict = {}  # path -> (module, is_package, stamp), imports: this process
         self.changed = False
         try:
             data = json.loads(self.path.read_text())
@@ -140,21 +140,28 @@ class ImportCache:
             pass
 
     def imports(self, path: Path, this: str | None, is_package: bool, stamp: tuple):
-        key = str(path)
+        """`_file_imports` of the file, from the cache when its entry is for this stamp."""
+        key, tag = str(path), (this, is_package, stamp)
         known = self._read.get(key)
-        if known is not None and known[0] == (this, is_package, stamp):
-            return known[1]
+        if known is None or known[0] != tag:
+            known = self._read[key] = (tag, self._stored(key, tag) or self._parse(key, tag))
+        return known[1]
+
+    def _stored(self, key: str, tag: tuple):
         entry = self.entries.get(key)
-        if (isinstance(entry, dict) and entry.get("stamp") == list(stamp)
+        this, is_package, stamp = tag
+        if not (isinstance(entry, dict) and entry.get("stamp") == list(stamp)
                 and entry.get("module") == this and entry.get("is_package") == is_package):
-            try:
-                found = (frozenset(entry["names"]),
-                         {name: set(names) for name, names in entry["lazy"].items()})
-                self._read[key] = ((this, is_package, stamp), found)
-                return found
-            except (KeyError, TypeError, AttributeError):
-                pass
-        names, lazy = _file_imports(path, this, is_package, stamp)
+            return None
+        try:
+            return (frozenset(entry["names"]),
+                    {name: set(names) for name, names in entry["lazy"].items()})
+        except (KeyError, TypeError, AttributeError):
+            return None
+
+    def _parse(self, key: str, tag: tuple):
+        this, is_package, stamp = tag
+        names, lazy = _file_imports(Path(key), this, is_package, stamp)
         self.entries[key] = dict(stamp=list(stamp), module=this, is_package=is_package,
                                  names=sorted(names),
                                  lazy={name: sorted(found) for name, found in lazy.items()})

@@ -32,9 +32,7 @@ class FitError(RuntimeError):
 class Fit:
     p: np.ndarray  # the parameters at the minimum
     cost: float  # |r(p)|^2
-    residual: np.ndarray  # r(p)
     jacobian: np.ndarray  # dr/dp at p, [n, n_params]
-    iterations: int
 
 
 def levenberg_marquardt(residual, jacobian, p0, lower=None, upper=None, xtol: float = 1e-10,
@@ -53,14 +51,14 @@ def levenberg_marquardt(residual, jacobian, p0, lower=None, upper=None, xtol: fl
     if not np.isfinite(cost):
         raise FitError("the residual is not finite at the starting point")
     damping, scale = 1e-3, np.zeros(p.size)
-    for iteration in range(1, max_iter + 1):
+    for _ in range(max_iter):
         J = jacobian(p)
         g = J.T @ r  # half the gradient of the cost
         A = J.T @ J
         # Held: on a bound with the descent direction (-g) pointing out of the box.
         free = ~(((p <= lo) & (g > 0)) | ((p >= hi) & (g < 0)))
         if not free.any() or np.all(g[free] == 0):
-            return Fit(p, cost, r, J, iteration)
+            return Fit(p, cost, J)
         # Scales only grow (as in MINPACK): a parameter the cost has stopped feeling
         # (a weight near 0) keeps the damping it had, instead of taking a huge step.
         scale = np.maximum(scale, np.diag(A))
@@ -80,13 +78,13 @@ def levenberg_marquardt(residual, jacobian, p0, lower=None, upper=None, xtol: fl
                 break
             damping *= 4.0
             if damping > 1e16:  # no step lowers the cost: p is the minimum to round-off
-                return Fit(p, cost, r, J, iteration)
+                return Fit(p, cost, J)
         moved = np.abs(trial - p)
         decrease = cost - cost_trial
         p, r, cost = trial, r_trial, cost_trial
         damping = max(damping / 3.0, 1e-12)
         if np.all(moved <= xtol * (np.abs(p) + xtol)) or decrease <= ftol * cost:
-            return Fit(p, cost, r, jacobian(p), iteration)
+            return Fit(p, cost, jacobian(p))
     raise FitError(f"no minimum within {max_iter} steps")
 
 
