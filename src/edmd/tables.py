@@ -40,23 +40,21 @@ def digest_path(path) -> str:
     return f"{os.fspath(path)}.sha256"
 
 
-def read_table(path, delimiter: str = ",", text_columns=TEXT_COLUMNS,
-               verify: bool = True) -> list[dict]:
-    """The rows of a CSV (or, with delimiter="\\t", TSV) file as dicts, numbers as floats;
-    with `verify`, checked against the digest write_csv left beside it."""
+def read_table(path, delimiter: str = ",", text_columns=TEXT_COLUMNS) -> list[dict]:
+    """The rows of a CSV (or, with delimiter="\\t", TSV) file as dicts, numbers as floats,
+    checked against the digest written beside it."""
     try:
         with open(path, "rb") as f:
             data = f.read()
     except OSError as err:
         refuse(path, f"cannot be read ({err.strerror})")
-    if verify:
-        try:
-            with open(digest_path(path)) as f:
-                stored = f.read().split()[0]
-        except (OSError, IndexError):
-            refuse(path, f"its digest {digest_path(path)} is missing or empty")
-        if stored != hashlib.sha256(data).hexdigest():
-            refuse(path, f"damaged (does not match its digest {digest_path(path)})")
+    try:
+        with open(digest_path(path)) as f:
+            stored = f.read().split()[0]
+    except (OSError, IndexError):
+        refuse(path, f"its digest {digest_path(path)} is missing or empty")
+    if stored != hashlib.sha256(data).hexdigest():
+        refuse(path, f"damaged (does not match its digest {digest_path(path)})")
     try:
         rows = list(csv.DictReader(io.StringIO(data.decode(), newline=""),
                                    delimiter=delimiter))
