@@ -20,7 +20,7 @@ sys.modules.setdefault("rfc3987_syntax", None)
 # Config files are read strictly first (Snakemake's own reader keeps the last of duplicate
 # keys): a duplicate key or a YAML error stops with the file and line. A --configfile with
 # a syntax error Snakemake reads itself, before this file runs.
-from edmd.config_check import ConfigError, check_config_files
+from edmd.pipeline.config import ConfigError, check_config_files
 
 try:
     check_config_files(["config/config.yaml", *map(str, workflow.configfiles)])

@@ -1,4 +1,4 @@
-"""edmd.accuracy: the extended-precision reference engine, the trajectory comparison, the
+"""edmd.benchmarks.accuracy: the extended-precision reference engine, the trajectory comparison, the
 Lyapunov fit, the collision rate, the estimator-cost bookkeeping and the stress checker."""
 
 import math
@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from edmd import accuracy as A
-from edmd import geometry
-from edmd.model import RunSpec
-from edmd.reference import brute_force, reference_run
+from edmd.benchmarks import accuracy as A
+from edmd.sim import geometry
+from edmd.sim.spec import RunSpec
+from edmd.sim.reference import brute_force, reference_run
 
 
 def small_spec(**kw):
@@ -104,7 +104,7 @@ def test_stress_run_checks_and_writes_counters(tmp_path):
     # The rate times the event loop only, not the checks at the stops.
     assert 0 < summary["run_cpu_s"] < summary["cpu_s"]
     assert summary["collisions_per_cpu_s"] == pytest.approx(40000 / summary["run_cpu_s"])
-    from edmd.io import read_run
+    from edmd.sim.runfile import read_run
 
     assert read_run(tmp_path / "run.h5").counters["renormalisations"] == summary[
         "renormalisations"]

@@ -6,11 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from edmd import bench, geometry, simulate
-from edmd.engine import Simulation
-from edmd.model import RunSpec
-from edmd.reference import brute_force
-from edmd.tables import write_csv
+from edmd.benchmarks import throughput as bench
+from edmd.sim import geometry
+from edmd import simulate
+from edmd.sim.engine import Simulation
+from edmd.sim.spec import RunSpec
+from edmd.sim.reference import brute_force
+from edmd.pipeline.tables import write_csv
 
 THROUGHPUT_KEYS = {"N", "area_fraction", "phi", "queue", "collisions", "kernel_seconds",
                    "cpu_seconds", "collisions_per_second", "collisions_per_cpu_second",

@@ -1,10 +1,10 @@
-"""edmd.bench_summary: the README's performance numbers come from the benchmark CSVs.
+"""edmd.benchmarks.summary: the README's performance numbers come from the benchmark CSVs.
 
 Synthetic rows with the benchmark scripts' columns go through a CSV file and back; every
 number of the page is the one in the rows (or a ratio of them), none is typed in the code."""
 
-from edmd.bench_summary import summary_markdown
-from edmd.tables import read_table, write_csv
+from edmd.benchmarks.summary import summary_markdown
+from edmd.pipeline.tables import read_table, write_csv
 
 
 def engine_rows(rate_small=3.34e6, rate_large=1.12e6):

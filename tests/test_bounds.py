@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 import yaml
 
-from edmd import geometry
-from edmd.config_check import ConfigError, check_config
-from edmd.model import RunSpec, SpecError
+from edmd.sim import geometry
+from edmd.pipeline.config import ConfigError, check_config
+from edmd.sim.spec import RunSpec, SpecError
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"

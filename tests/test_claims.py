@@ -1,4 +1,4 @@
-"""Verdict rules of edmd.claims: reproduced / not reproduced / inconclusive on known numbers."""
+"""Verdict rules of edmd.pipeline.claims: reproduced / not reproduced / inconclusive on known numbers."""
 
 from __future__ import annotations
 
@@ -12,10 +12,10 @@ try:
 except ImportError:  # running from a checkout without an installed package
     sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
 
-from edmd import claims as c
-from edmd.claims import INCONCLUSIVE as INC
-from edmd.claims import NOT_REPRODUCED as NOT
-from edmd.claims import REPRODUCED as REP
+from edmd.pipeline import claims as c
+from edmd.pipeline.claims import INCONCLUSIVE as INC
+from edmd.pipeline.claims import NOT_REPRODUCED as NOT
+from edmd.pipeline.claims import REPRODUCED as REP
 
 NAN = float("nan")
 
@@ -170,7 +170,7 @@ def test_rows_name_the_parameters_of_their_scenes():
 
 # ----------------------------------------------------------------------------- the manuscript
 def test_manuscript_numbers_are_formatted_with_their_error_and_symbols():
-    from edmd import manuscript as m
+    from edmd.pipeline import manuscript as m
 
     assert m.fmt_pm(1.0543e-3, 3.6e-5) == "(1.054 \\pm 0.036)\\times 10^{-3}"
     assert m.fmt_pm(-2.61, 0.052) == "-2.610 \\pm 0.052"
@@ -181,7 +181,7 @@ def test_manuscript_numbers_are_formatted_with_their_error_and_symbols():
 
 
 def test_manuscript_phrases_follow_the_parameters():
-    from edmd import manuscript as m
+    from edmd.pipeline import manuscript as m
 
     assert m.phase_note(0.72) == "near the hard-disk hexatic/solid boundary"
     assert m.phase_note(0.49) == "where hard disks are liquid"

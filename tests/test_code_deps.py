@@ -1,6 +1,6 @@
 """Code is an input: each rule depends on exactly the package files its script imports.
 
-The import graph is read with ast (edmd.code_deps); the Snakemake test builds a copy of the
+The import graph is read with ast (edmd.pipeline.code_inputs); the Snakemake test builds a copy of the
 repository whose every output exists and is up to date (empty files, old sources), then
 edits one module at a time and asks `snakemake -n` what would rerun. The same up-to-date
 copy shows that deleted intermediate results are never taken for up to date.
@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from edmd.code_deps import ImportCache, package_files_of
+from edmd.pipeline.code_inputs import ImportCache, package_files_of
 from worktree import copy_working_tree
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -30,19 +30,19 @@ def names(script):
 
 def test_the_import_graph_of_scripts():
     simulate = names("simulate.py")
-    assert {"src/edmd/kernels.py", "src/edmd/engine.py", "src/edmd/runner.py",
-            "src/edmd/io.py", "src/edmd/__init__.py"} <= simulate
+    assert {"src/edmd/sim/kernels.py", "src/edmd/sim/engine.py", "src/edmd/sim/runner.py",
+            "src/edmd/sim/runfile.py", "src/edmd/__init__.py"} <= simulate
     assert not any("analysis" in f or "plots" in f for f in simulate)
     claims = names("claims.py")
-    assert {"src/edmd/claims.py", "workflow/scripts/script_common.py",
-            "workflow/scripts/run_guard.py", "src/edmd/store.py"} <= claims
+    assert {"src/edmd/pipeline/claims.py", "workflow/scripts/script_common.py",
+            "workflow/scripts/run_guard.py", "src/edmd/pipeline/arrays.py"} <= claims
     # edmd/__init__ imports the engine lazily, inside edmd.simulate: not the claims' code.
-    assert "src/edmd/kernels.py" not in claims and "src/edmd/runner.py" not in claims
+    assert "src/edmd/sim/kernels.py" not in claims and "src/edmd/sim/runner.py" not in claims
     pdf = names("velocity_pdf.py")
     assert "src/edmd/analysis/pdf.py" in pdf and "src/edmd/analysis/spectra.py" not in pdf
     figures = names("figures.py")
     assert "src/edmd/plots/edmd.mplstyle" in figures  # data files of imported packages
-    assert "src/edmd/analysis/billiard.py" in figures and "src/edmd/geometry.py" in figures
+    assert "src/edmd/analysis/billiard.py" in figures and "src/edmd/sim/geometry.py" in figures
 
 
 def small_package(root, **extra):
@@ -168,7 +168,7 @@ def edited(work, module):
 
 def test_editing_the_claims_module_reruns_the_claims(up_to_date):
     """Was: 'Nothing to be done', a stale claims.csv."""
-    assert edited(up_to_date, "src/edmd/claims.py") == {"claims": 1, "all": 1}
+    assert edited(up_to_date, "src/edmd/pipeline/claims.py") == {"claims": 1, "all": 1}
 
 
 def test_editing_an_analysis_module_reruns_its_stage_and_what_follows(up_to_date):
@@ -183,7 +183,7 @@ def simulations(jobs):
 
 
 def test_editing_the_engine_reruns_every_simulation(up_to_date):
-    jobs = edited(up_to_date, "src/edmd/kernels.py")
+    jobs = edited(up_to_date, "src/edmd/sim/kernels.py")
     every = simulations(planned(snakemake(up_to_date, "--forceall")))
     assert every >= 1 and simulations(jobs) == every and jobs.get("claims") == 1
 

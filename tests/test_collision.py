@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from edmd import kernels as K
+from edmd.sim import kernels as K
 
 speed = st.floats(-10, 10, allow_nan=False)
 restitution = st.floats(0, 1)

@@ -11,9 +11,9 @@ import pytest
 import yaml
 
 import edmd
-from edmd.config_check import ConfigError, check_config, load_config_file
-from edmd.engine import SimulationError
-from edmd.model import RunSpec
+from edmd.pipeline.config import ConfigError, check_config, load_config_file
+from edmd.sim.engine import SimulationError
+from edmd.sim.spec import RunSpec
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -62,7 +62,7 @@ def test_a_scene_name_with_a_trailing_newline_is_refused():
 
 def test_the_stationary_scene_is_checked_like_the_paper_scene():
     """Was: its energy stride and its e passed validation and failed jobs later. (Its own
-    keys override those it takes from the paper scene, edmd.scenes.)"""
+    keys override those it takes from the paper scene, edmd.pipeline.scenes.)"""
     with pytest.raises(ConfigError, match=r"analysis.spectrum.sample_every = 10: must be a "
                                           r"multiple of scenes.stationary_tight.observables"):
         check(lambda c: c["scenes"]["stationary_tight"].update(

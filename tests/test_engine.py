@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 from scipy.spatial import cKDTree
 
-from edmd import geometry, simulate
-from edmd.model import RunSpec
-from edmd.reference import brute_force
+from edmd.sim import geometry
+from edmd import simulate
+from edmd.sim.spec import RunSpec
+from edmd.sim.reference import brute_force
 
 PAPER = dict(geometry="tight", phi=1.1, tangential_restitution=0.5)
 
@@ -100,7 +101,7 @@ def test_periodic_dense_run_keeps_no_overlap_across_the_seam():
 
 def test_overlapping_disks_that_overfill_a_cell_are_a_clear_error():
     """Five centres in one cell cannot be hard disks (cell_capacity): refused by name."""
-    from edmd.engine import Simulation, SimulationError
+    from edmd.sim.engine import Simulation, SimulationError
 
     spec = RunSpec(geometry="random", n_disks=5, area_fraction=0.05, collisions=10)
     pos = np.full((5, 2), 5.0) + 0.01 * np.arange(5)[:, None]
@@ -201,8 +202,8 @@ def test_run_file_layout(tmp_path):
 def test_checkpoint_of_another_layout_is_not_restored(tmp_path):
     """A checkpoint restores this run exactly, but one written by an engine with other
     arrays (an older layout) is refused, never half-restored, and left in place."""
-    from edmd.engine import Simulation
-    from edmd.io import CheckpointError, write_checkpoint
+    from edmd.sim.engine import Simulation
+    from edmd.sim.runfile import CheckpointError, write_checkpoint
 
     spec = RunSpec(**PAPER, collisions=2000, segment_collisions=1000)
     pos, vel, w, h = geometry.initial_state(spec)
@@ -230,8 +231,8 @@ def test_checkpoint_of_another_layout_is_not_restored(tmp_path):
 def test_cell_capacity_holds_the_densest_cells():
     """Cells narrower than 2.8a hold at most 4 centres (pigeonhole) and get 4 slots; four
     disks in the corners of one such cell fit and collide normally."""
-    from edmd import kernels as K
-    from edmd.engine import Simulation
+    from edmd.sim import kernels as K
+    from edmd.sim.engine import Simulation
 
     assert K.cell_capacity(2.07, 2.03) == 4 and K.cell_capacity(2.9, 2.1) == K.MAX_CELL_CAP
     spec = RunSpec(geometry="random", n_disks=4, area_fraction=0.05, collisions=200,

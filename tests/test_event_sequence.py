@@ -12,10 +12,10 @@ import math
 import numpy as np
 import pytest
 
-from edmd import geometry
-from edmd import kernels as K
-from edmd.engine import Simulation
-from edmd.model import RunSpec
+from edmd.sim import geometry
+from edmd.sim import kernels as K
+from edmd.sim.engine import Simulation
+from edmd.sim.spec import RunSpec
 
 LARGE_SIDE = math.isqrt(K.PREFETCH_FROM_N) + 1  # the smallest lattice on the pipelined path
 

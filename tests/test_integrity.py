@@ -18,10 +18,10 @@ import numpy as np
 import pytest
 
 import edmd
-from edmd.io import CheckpointError, RunFileError, read_run
-from edmd.model import RunSpec
-from edmd.store import DamagedFileError, load_arrays, save_arrays
-from edmd.tables import read_table, write_csv
+from edmd.sim.runfile import CheckpointError, RunFileError, read_run
+from edmd.sim.spec import RunSpec
+from edmd.pipeline.arrays import DamagedFileError, load_arrays, save_arrays
+from edmd.pipeline.tables import read_table, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 EDMD = [sys.executable, "-m", "edmd.cli"]
@@ -84,7 +84,7 @@ def test_the_digest_written_is_that_of_the_attributes_read_back(tmp_path, extra)
     disks, a periodic box), and a changed attribute no longer matches it."""
     import h5py
 
-    from edmd.io import DIGEST_ATTR, attrs_digest
+    from edmd.sim.runfile import DIGEST_ATTR, attrs_digest
 
     path = tmp_path / "run.h5"
     edmd.simulate(RunSpec(**{**SPEC, **extra}), out=path)
@@ -194,8 +194,8 @@ def test_tables_are_verified_against_their_digest(tmp_path):
 
 def test_fault_injection_checkpoint(tmp_path):
     """A damaged checkpoint is refused and left in place, or it resumes bit-identically."""
-    from edmd.engine import Simulation
-    from edmd import geometry
+    from edmd.sim.engine import Simulation
+    from edmd.sim import geometry
 
     spec = RunSpec(lx=4, ly=4, collisions=3000, segment_collisions=1000)
     pos, vel, w, h = geometry.initial_state(spec)

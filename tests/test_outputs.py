@@ -16,9 +16,9 @@ import numpy as np
 import pytest
 
 import edmd
-from edmd.io import CheckpointError
-from edmd.model import RunSpec
-from edmd.outputs import OutputError, claimed
+from edmd.sim.runfile import CheckpointError
+from edmd.sim.spec import RunSpec
+from edmd.sim.output_files import OutputError, claimed
 
 EDMD = [sys.executable, "-m", "edmd.cli"]
 SHORT = ["simulate", "--collisions", "2000", "--quiet"]
@@ -99,8 +99,8 @@ def test_lock_is_exclusive_within_a_process_too(tmp_path):
 
 def test_a_checkpoint_of_another_run_is_refused_and_left_in_place(tmp_path):
     """Was: silently ignored, then deleted."""
-    from edmd import geometry
-    from edmd.engine import Simulation
+    from edmd.sim import geometry
+    from edmd.sim.engine import Simulation
 
     other = RunSpec(collisions=200000, seed=2, segment_collisions=1000)
     sim = Simulation(other, *geometry.initial_state(other))
@@ -120,8 +120,8 @@ def test_a_checkpoint_of_another_run_is_refused_and_left_in_place(tmp_path):
 def test_a_damaged_checkpoint_is_refused_in_one_line_and_left_in_place(tmp_path, damage):
     checkpoint = tmp_path / "run.h5.checkpoint"
     spec = RunSpec(collisions=2000, segment_collisions=1000)
-    from edmd import geometry
-    from edmd.engine import Simulation
+    from edmd.sim import geometry
+    from edmd.sim.engine import Simulation
 
     sim = Simulation(spec, *geometry.initial_state(spec))
     sim.start()
@@ -141,8 +141,8 @@ def test_a_kill_during_a_checkpoint_write_leaves_the_previous_one_usable(tmp_pat
     """The checkpoint is written to <checkpoint>.part, fsynced and renamed: a kill during
     the write leaves a torn .part beside an intact previous checkpoint; the rerun resumes
     from that one and ends bit-identical to an uninterrupted run."""
-    from edmd import geometry
-    from edmd.engine import Simulation
+    from edmd.sim import geometry
+    from edmd.sim.engine import Simulation
 
     spec = RunSpec(collisions=4000, segment_collisions=1000)
     reference = edmd.simulate(spec)
@@ -155,7 +155,7 @@ def test_a_kill_during_a_checkpoint_write_leaves_the_previous_one_usable(tmp_pat
     sim.save_checkpoint(f"{checkpoint}.next")
     torn = open(f"{checkpoint}.next", "rb").read()
     (tmp_path / "run.checkpoint.part").write_bytes(torn[: len(torn) // 3])
-    from edmd.runner import simulate
+    from edmd.sim.runner import simulate
 
     resumed = simulate(spec, out=tmp_path / "run.h5", checkpoint=checkpoint)
     np.testing.assert_array_equal(resumed.final_positions, reference.final_positions)
@@ -186,7 +186,7 @@ def test_ctrl_c_ends_in_one_line_and_leaves_no_part_file(tmp_path):
 
 
 def test_a_full_disk_ends_in_one_line_and_leaves_no_part_file(tmp_path, monkeypatch, capsys):
-    import edmd.io as io
+    import edmd.sim.runfile as io
     from edmd import cli
 
     def full(*args, **kwargs):

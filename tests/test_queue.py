@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from edmd import kernels as K
-from edmd.engine import Simulation, zeros_aligned
-from edmd.model import RunSpec
-from edmd import geometry
+from edmd.sim import kernels as K
+from edmd.sim.engine import Simulation, zeros_aligned
+from edmd.sim.spec import RunSpec
+from edmd.sim import geometry
 
 
 def lexicographic_min(etime, n):

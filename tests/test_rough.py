@@ -4,7 +4,7 @@ known answers.
 The collision rule is checked pair by pair (conservation laws, the defining restitutions,
 the closed-form energy loss), against its limits (smooth disks, infinite inertia = the
 paper's rule), and the gas against the two-temperature kinetic theory of rough disks
-(src/edmd/rough_disks.py; Huthmann & Zippelius, PRE 56, R6275 (1997); Luding, Huthmann,
+(src/edmd/analysis/kinetic_theory.py; Huthmann & Zippelius, PRE 56, R6275 (1997); Luding, Huthmann,
 McNamara & Zippelius, PRE 58, 3416 (1998); for disks and the Sonine corrections Santos,
 Kremer & dos Santos, Phys. Fluids 23, 030604 (2011) and Megias & Santos (2023),
 arXiv:2303.00057), whose d = 2 coefficients are first checked here by Monte Carlo.
@@ -15,10 +15,11 @@ import math
 import numpy as np
 import pytest
 
-from edmd import geometry, kernels as K, simulate
-from edmd.engine import Simulation
-from edmd.model import RunSpec, SpecError
-from edmd.rough_disks import TwoTemperatureTheory, eta
+from edmd.sim import geometry, kernels as K
+from edmd import simulate
+from edmd.sim.engine import Simulation
+from edmd.sim.spec import RunSpec, SpecError
+from edmd.analysis.kinetic_theory import TwoTemperatureTheory, eta
 
 RNG = np.random.default_rng(12)
 
@@ -215,7 +216,7 @@ def test_translational_and_rotational_log_energies_stay_exact(tmp_path):
     """Over 3 x 10^5 collisions (log E falls by ~170, several renormalisations, E itself
     would be 1e-74), log E and log E_rot at the last step equal the logs of the energies
     summed from the final state to 1e-12; snapshots carry w, the run file log_E_rot."""
-    from edmd.io import read_run
+    from edmd.sim.runfile import read_run
 
     spec = RunSpec(geometry="tight", phi=1.1, collisions=300_000, moment_of_inertia=0.5,
                    roughness=-0.5, snapshot_every=100_000, snapshot_start=100_000)

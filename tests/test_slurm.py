@@ -8,7 +8,7 @@ from pathlib import Path
 
 import yaml
 
-from edmd.scenes import expand_scenes
+from edmd.pipeline.scenes import expand_scenes
 
 ROOT = Path(__file__).resolve().parents[1]
 

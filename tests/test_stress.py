@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 import edmd
-from edmd.accuracy import min_pair_distance, wall_clearance
-from edmd.engine import SimulationError
-from edmd.model import RunSpec, SpecError
+from edmd.benchmarks.accuracy import min_pair_distance, wall_clearance
+from edmd.sim.engine import SimulationError
+from edmd.sim.spec import RunSpec, SpecError
 
 CONTACT = 2.0 * (1.0 - 1e-9)
 
@@ -95,7 +95,7 @@ def test_very_dense_tight_packings_run(phi):
 
 def test_literal_phi_one_disks_touching_walls_and_rows_run():
     spec = RunSpec(geometry="literal", phi=1.0, collisions=20000, snapshot_every=5000)
-    start = edmd.geometry.initial_state(spec)[0]
+    start = edmd.sim.geometry.initial_state(spec)[0]
     assert start[:, 0].min() == 1.0  # the first disk of each even row touches the wall
     run = edmd.simulate(spec)
     check_laws(run)
@@ -154,7 +154,7 @@ def test_symmetric_head_on_triple():
 
 def test_all_velocities_zero_is_a_clear_error():
     spec = paper(collisions=100)
-    pos, _, w, h = edmd.geometry.initial_state(spec)
+    pos, _, w, h = edmd.sim.geometry.initial_state(spec)
     with pytest.raises(SimulationError) as err:
         edmd.simulate(spec, initial=(pos, np.zeros_like(pos), w, h))
     message = str(err.value)

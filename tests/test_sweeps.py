@@ -1,4 +1,4 @@
-"""Sweeps: expansion into scenes (src/edmd/sweeps.py), the clustering measure
+"""Sweeps: expansion into scenes (src/edmd/pipeline/sweep_plan.py), the clustering measure
 (analysis/clustering.py), the shear-instability length (analysis/instability.py) and the tidy
 rows with their verdicts (sweep_measures.py)."""
 
@@ -23,9 +23,9 @@ from edmd.analysis.instability import (
     critical_wavenumber,
     viscosity_factor,
 )
-from edmd.config_check import ConfigError, check_config
-from edmd.sweep_measures import point_measures, tidy_rows
-from edmd.sweeps import expand_sweeps, job_batches, scaled_analysis, scene_name
+from edmd.pipeline.config import ConfigError, check_config
+from edmd.pipeline.sweep_table import point_measures, tidy_rows
+from edmd.pipeline.sweep_plan import expand_sweeps, job_batches, scaled_analysis, scene_name
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -359,7 +359,7 @@ def _tidy(points):
 
 
 def test_mechanism_stats_see_a_monotone_relation():
-    from edmd.sweep_summary import mechanism_stats, points
+    from edmd.pipeline.claims_map import mechanism_stats, points
 
     rng = np.random.default_rng(6)
     growth = rng.random(30)
@@ -380,7 +380,7 @@ def test_mechanism_stats_see_a_monotone_relation():
 
 
 def test_claims_map_lists_the_verdicts_point_by_point():
-    from edmd.sweep_summary import claims_map_markdown
+    from edmd.pipeline.claims_map import claims_map_markdown
 
     rows = _tidy([(0.5, 1.1, "tight", 256, {"eps_drift": (-0.3, "not reproduced")}),
                   (0.5, 2.0, "tight", 256, {"eps_drift": (0.0, "reproduced")}),
@@ -393,7 +393,7 @@ def test_claims_map_lists_the_verdicts_point_by_point():
 
 
 def test_the_latex_section_quotes_the_tables():
-    from edmd.sweep_summary import latex_section
+    from edmd.pipeline.claims_map import latex_section
 
     rows = _tidy([(0.5, 1.1, "tight", 256, {"eps_drift": (-0.3, "not reproduced")})])
     stats = dict(kurt_growth_r=0.7, kurt_growth_p=1e-5, kurt_growth_n=60,

@@ -1,7 +1,7 @@
 """Bad input gets one clear line naming the key, the value and what is allowed; a failing
 job leaves earlier results intact; a damaged run file is re-simulated on the next run.
 
-Config checks: src/edmd/config_check.py (called from workflow/rules/common.smk).
+Config checks: src/edmd/pipeline/config.py (called from workflow/rules/common.smk).
 CLI checks: the options not already covered by tests/test_cli.py.
 """
 
@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from edmd.config_check import ConfigError, check_config
+from edmd.pipeline.config import ConfigError, check_config
 from worktree import copy_working_tree
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -436,7 +436,7 @@ def test_a_damaged_analysis_array_is_named_removed_and_regenerated(pipeline):
 def test_progress_writes_periodic_lines_when_not_on_a_terminal():
     import io
 
-    from edmd.runner import Progress
+    from edmd.sim.runner import Progress
 
     stream = io.StringIO()  # no isatty: a rule log
     progress = Progress(1000, "seed 3: ", stream, every_s=0.0)

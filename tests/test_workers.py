@@ -50,7 +50,7 @@ def test_workers_with_a_sigterm_handler_end_without_hanging():
     import subprocess
     import sys
 
-    code = ("from edmd.outputs import exit_on_sigterm; exit_on_sigterm()\n"
+    code = ("from edmd.sim.output_files import exit_on_sigterm; exit_on_sigterm()\n"
             "from edmd.workers import run_tasks\n"
             "for _ in range(100):\n"
             "    assert run_tasks(abs, range(-4, 4), 2) == [4, 3, 2, 1, 0, 1, 2, 3]\n")

@@ -128,7 +128,7 @@ def test_a_bad_config_is_rejected_with_the_key_named(tmp_path):
 
 def checked(name):
     """A shipped config with its scenes completed and the schema's defaults filled in."""
-    from edmd.config_check import check_config
+    from edmd.pipeline.config import check_config
 
     return check_config(yaml.safe_load((ROOT / f"config/{name}.yaml").read_text()),
                         ROOT / "workflow/schemas/config.schema.yaml")
@@ -158,7 +158,7 @@ def test_both_geometry_readings_have_an_elastic_control():
 def test_rotating_scenes_at_the_papers_parameters():
     """Both readings have rough disks that rotate at phi = 1.1, alpha = 1, kappa = 1/2, with
     beta = -0.5 (infinite-inertia limit e = 0.5) among them, and an elastic rotating control."""
-    from edmd.scenes import roughness
+    from edmd.pipeline.scenes import roughness
 
     config = checked("config")
     for reading, pair in config["readings"].items():
@@ -176,8 +176,8 @@ def test_rotating_scenes_at_the_papers_parameters():
 
 
 # ----------------------------------------------------------------- verdict rules
-# The verdict rules and the rows of the claims table live in src/edmd/claims.py and are
+# The verdict rules and the rows of the claims table live in src/edmd/pipeline/claims.py and are
 # tested in tests/test_claims.py; here only that the rule's script uses them.
 def test_claims_script_uses_the_package_rules():
     text = (ROOT / "workflow/scripts/claims.py").read_text()
-    assert "from edmd.claims import" in text and "def verdict_" not in text
+    assert "from edmd.pipeline.claims import" in text and "def verdict_" not in text

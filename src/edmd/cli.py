@@ -9,7 +9,7 @@ import math
 import os
 import sys
 
-from .model import RunSpec, SpecError
+from edmd.sim.spec import RunSpec, SpecError
 
 
 class OneLineParser(argparse.ArgumentParser):
@@ -129,10 +129,10 @@ def cmd_simulate(args) -> int:
               "> 0 seconds", file=sys.stderr)
         return 2
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
-    from .engine import SimulationError
-    from .io import CheckpointError
-    from .outputs import OutputError, exit_on_sigterm
-    from .runner import simulate
+    from edmd.sim.engine import SimulationError
+    from edmd.sim.runfile import CheckpointError
+    from edmd.sim.output_files import OutputError, exit_on_sigterm
+    from edmd.sim.runner import simulate
 
     exit_on_sigterm()
     checkpoint = args.checkpoint or f"{args.out}.checkpoint"
@@ -163,7 +163,7 @@ def _resume_hint(checkpoint) -> str:
 
 
 def cmd_info(args) -> int:
-    from .io import RunFileError, read_run
+    from edmd.sim.runfile import RunFileError, read_run
 
     try:
         run = read_run(args.path)

@@ -39,7 +39,7 @@ def run_tasks(function, tasks, workers: int, cost=None, warm_up: bool = False) -
             results[i] = result
         # Done: the workers end on the pool's sentinel. Pool.terminate (what `with Pool`
         # does) signals them instead, and a worker that inherited a SIGTERM handler
-        # (edmd.outputs.exit_on_sigterm) can be caught waiting on the task queue's lock
+        # (edmd.sim.output_files.exit_on_sigterm) can be caught waiting on the task queue's lock
         # that another held as it was stopped: the join then waits forever.
         pool.close()
     except BaseException:

@@ -13,13 +13,13 @@ os.environ["PATH"] = os.pathsep.join(
     [os.path.dirname(sys.executable), os.environ.get("PATH", "")]
 )
 
-from edmd import scenes as scene_keys
-from edmd.config_check import ConfigError, check_config
+from edmd.pipeline import scenes as scene_keys
+from edmd.pipeline.config import ConfigError, check_config
 
-# Every key and value is checked before anything runs, once (src/edmd/config_check.py): one
+# Every key and value is checked before anything runs, once (src/edmd/pipeline/config.py): one
 # line naming the dotted key, its value and what is allowed; unknown keys get the nearest
 # name. check_config also completes the scenes (scene_defaults; a control or stationary scene
-# from its reading's paper scene; src/edmd/scenes.py) and fills in the schema's defaults.
+# from its reading's paper scene; src/edmd/pipeline/scenes.py) and fills in the schema's defaults.
 try:
     check_config(
         config, os.path.join(workflow.current_basedir, "../schemas/config.schema.yaml")
@@ -130,9 +130,9 @@ def release_exit_timers(log):
 
 # ----------------------------------------------------------------------------- package code
 # The code trigger does not see modules a script imports: each rule lists, as inputs, the
-# package files its script imports, read from the import graph (edmd.code_deps). Editing a
+# package files its script imports, read from the import graph (edmd.pipeline.code_inputs). Editing a
 # module reruns exactly the rules whose scripts reach it.
-from edmd.code_deps import ImportCache, package_files_of
+from edmd.pipeline.code_inputs import ImportCache, package_files_of
 
 # Each file's imports, kept between runs (saved by the Snakefile once every rule is read).
 IMPORT_CACHE = ImportCache(os.path.join(".snakemake", "edmd", "imports.json"))
@@ -295,7 +295,7 @@ def run_files(scenes):
 
 
 def run_spec(scene):
-    """The RunSpec fields of a scene (without the seed): src/edmd/scenes.py."""
+    """The RunSpec fields of a scene (without the seed): src/edmd/pipeline/scenes.py."""
     return scene_keys.run_spec(scene_config(scene))
 
 

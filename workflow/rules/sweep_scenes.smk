@@ -1,8 +1,8 @@
-# The scenes, jobs and paths of the sweeps (config sweeps:, src/edmd/sweeps.py); their rules
+# The scenes, jobs and paths of the sweeps (config sweeps:, src/edmd/pipeline/sweep_plan.py); their rules
 # are in workflow/rules/sweeps.smk. Expanded (and checked) when the workflow is read, so a
 # bad axis value stops snakemake before any job.
 
-from edmd.sweeps import expand_sweeps, is_elastic, job_batches, scaled_analysis
+from edmd.pipeline.sweep_plan import expand_sweeps, is_elastic, job_batches, scaled_analysis
 
 try:
     SWEEP_PLAN = expand_sweeps(

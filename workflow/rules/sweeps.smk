@@ -4,7 +4,7 @@
 # scene reuses that scene's runs and tables. New points are batched into jobs of near-equal
 # cost (sweeps.<name>.jobs): a job simulates its points with edmd.simulate and analyses them
 # with the package functions the analysis scripts call (the `*_protocol` functions and
-# edmd.analysis.rows), in one process (workflow/scripts/sweep_batch.py), so the imports and
+# edmd.pipeline.rows), in one process (workflow/scripts/sweep_batch.py), so the imports and
 # the JIT are paid once per job, not once per point and stage.
 
 

@@ -87,7 +87,7 @@ properties:
     $ref: "#/$defs/scene"
     description: >
       keys every scene shares unless it sets its own (a control or stationary scene takes
-      them from its reading's paper scene first; src/edmd/scenes.py)
+      them from its reading's paper scene first; src/edmd/pipeline/scenes.py)
 
   scenes:
     type: object
@@ -99,7 +99,7 @@ properties:
     type: object
     default: {}
     description: >
-      Parameter sweeps beyond the paper (src/edmd/sweeps.py, workflow/rules/sweeps.smk),
+      Parameter sweeps beyond the paper (src/edmd/pipeline/sweep_plan.py, workflow/rules/sweeps.smk),
       run by `snakemake sweeps` only. Each expands into scenes of their own; a point equal
       to a scene above reuses its runs.
     propertyNames: {pattern: "^[A-Za-z][A-Za-z0-9_]*$"}

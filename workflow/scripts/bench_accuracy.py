@@ -4,9 +4,9 @@ perturbation, and the agreement of eps and of the collision rate over the ensemb
 
 import numpy as np
 
-from edmd import accuracy as A
-from edmd import geometry
-from edmd.model import RunSpec
+from edmd.benchmarks import accuracy as A
+from edmd.sim import geometry
+from edmd.sim.spec import RunSpec
 from script_common import redirect_output, write_csv
 
 redirect_output(snakemake)

@@ -1,7 +1,7 @@
 """Benchmark 2, summary: per reading, the accuracy horizon, the Lyapunov rate and the
 ensemble agreement of eps and of the collision rate (engine against the longdouble reference)."""
 
-from edmd.accuracy import accuracy_summary, plain
+from edmd.benchmarks.accuracy import accuracy_summary, plain
 from edmd.plots import save
 from edmd.plots.benchmarks import accuracy_figure
 from script_common import read_table, redirect_output, write_csv

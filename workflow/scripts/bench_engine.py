@@ -1,13 +1,13 @@
 """Benchmark 3: engine throughput (disk-disk collisions per CPU second) against N and area
 fraction, the event-queue designs against each other and the brute-force ratio, all measured
-by `edmd.bench` (the engine's benchmark module); this script only collects and draws them."""
+by `edmd.benchmarks.throughput` (the engine's benchmark module); this script only collects and draws them."""
 
-from edmd import bench
-from edmd.accuracy import plain
+from edmd.benchmarks import throughput as bench
+from edmd.benchmarks.accuracy import plain
 from edmd.plots import save
 from edmd.plots.benchmarks import engine_figure
-from edmd.reference import brute_force
-from edmd.tables import write_csv
+from edmd.sim.reference import brute_force
+from edmd.pipeline.tables import write_csv
 from script_common import redirect_output
 
 redirect_output(snakemake)

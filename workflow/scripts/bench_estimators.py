@@ -3,8 +3,8 @@ against CPU seconds, at the paper's parameters, for both geometry readings."""
 
 import numpy as np
 
-from edmd.accuracy import estimator_costs, estimator_samples, plain
-from edmd.model import RunSpec
+from edmd.benchmarks.accuracy import estimator_costs, estimator_samples, plain
+from edmd.sim.spec import RunSpec
 from edmd.plots import save
 from edmd.plots.benchmarks import estimator_figure
 from script_common import redirect_output, write_csv

@@ -3,9 +3,9 @@
 log E finite and equal to the energy re-summed from the velocities, steady collisions per
 second, and peak memory (resource.getrusage maxrss) within the stated budget."""
 
-from edmd import accuracy as A
-from edmd.io import read_run
-from edmd.model import RunSpec
+from edmd.benchmarks import accuracy as A
+from edmd.sim.runfile import read_run
+from edmd.sim.spec import RunSpec
 from edmd.plots import save
 from edmd.plots.benchmarks import stress_figure
 from script_common import redirect_output, write_csv

@@ -4,8 +4,8 @@ import datetime
 import os
 import platform
 
-from edmd.bench_summary import summary_markdown
-from edmd.tables import read_table
+from edmd.benchmarks.summary import summary_markdown
+from edmd.pipeline.tables import read_table
 from script_common import redirect_output
 
 

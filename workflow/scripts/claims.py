@@ -1,10 +1,10 @@
 """The claims table: one row per claim of the paper and geometry reading, verdicts from numbers.
 
-The verdict rules and the rows are edmd.claims (pure functions, tested in tests/test_claims.py);
+The verdict rules and the rows are edmd.pipeline.claims (pure functions, tested in tests/test_claims.py);
 their thresholds come from config (claims:). This script only reads the tables and writes.
 """
 
-from edmd.claims import build_rows, markdown
+from edmd.pipeline.claims import build_rows, markdown
 
 
 def main(snakemake):

@@ -5,7 +5,7 @@ the cell enstrophy and the coherence, each over its shuffled null)."""
 import numpy as np
 
 from edmd.analysis.displacement import displacement_protocol
-from edmd.analysis.rows import displacement_row
+from edmd.pipeline.rows import displacement_row
 from script_common import load_runs, record_usage, redirect_output, save_npz, scene_file, write_csv
 
 redirect_output(snakemake)

@@ -4,7 +4,7 @@ dissipation_protocol); the log E series for Figs. 2-4."""
 import numpy as np
 
 from edmd.analysis.dissipation import dissipation_protocol
-from edmd.analysis.rows import dissipation_row, dissipation_run_rows
+from edmd.pipeline.rows import dissipation_row, dissipation_run_rows
 from script_common import load_runs, record_usage, redirect_output, save_npz, scene_file, write_csv
 
 redirect_output(snakemake)

@@ -3,7 +3,7 @@
 
 import numpy as np
 
-from edmd.analysis.rows import spectrum_row
+from edmd.pipeline.rows import spectrum_row
 from edmd.analysis.spectra import energy_spectrum_protocol
 from script_common import load_npz, record_usage, redirect_output, save_npz, scene_file, write_csv
 

@@ -14,8 +14,8 @@ from script_common import as_list, load_npz, record_usage, redirect_output
 
 
 def fig1_box(inputs, p):
-    from edmd.geometry import area_fraction, box_size, lattice_positions
-    from edmd.model import RunSpec
+    from edmd.sim.geometry import area_fraction, box_size, lattice_positions
+    from edmd.sim.spec import RunSpec
     from edmd.plots.box import box_figure
 
     box = p["box"]
@@ -113,7 +113,7 @@ def figS1_lorentzian(inputs, p):
 
 def figS2_rotation(inputs, p):
     from edmd.plots.rotation import rotation_figure
-    from edmd.tables import read_table
+    from edmd.pipeline.tables import read_table
 
     energy = {scene: dict(load_npz(path), info=info) for (scene, info), path in
               zip(p["energy_scenes"].items(), inputs("series"))}

@@ -1,7 +1,7 @@
 """The manuscript's generated files (numbers.tex, claims_table.tex, verdicts.tex) from the
-tables and the scenes' parameters: edmd.manuscript.manuscript_files."""
+tables and the scenes' parameters: edmd.pipeline.manuscript.manuscript_files."""
 
-from edmd.manuscript import manuscript_files
+from edmd.pipeline.manuscript import manuscript_files
 from script_common import read_table, redirect_output
 
 TABLES = ("dissipation", "spectra", "pdf", "displacement", "lorentzian")

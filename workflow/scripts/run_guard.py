@@ -1,9 +1,9 @@
 """A damaged or missing input stops the job with one clear line and is regenerated on the
 next run.
 
-Imported by script_common (so by every workflow script). On an uncaught edmd.io.RunFileError
+Imported by script_common (so by every workflow script). On an uncaught edmd.sim.runfile.RunFileError
 (a run file missing, truncated, damaged or incomplete) it removes the batch folder holding
-the file, the output of rule simulate; on an uncaught edmd.store.DamagedFileError (an
+the file, the output of rule simulate; on an uncaught edmd.pipeline.arrays.DamagedFileError (an
 analysis array or table that fails its digest) it removes that file and its digest. The
 next `snakemake` call then regenerates exactly what was removed. It exits with one line
 naming the file, in the rule log and on the terminal. What may be removed is given by
@@ -49,8 +49,8 @@ def _say(line):
 
 
 def _hook(kind, error, tb):
-    from edmd.io import RunFileError
-    from edmd.store import DamagedFileError
+    from edmd.sim.runfile import RunFileError
+    from edmd.pipeline.arrays import DamagedFileError
 
     if isinstance(error, RunFileError):
         folder = _batch_folder(str(error))

@@ -4,7 +4,7 @@ import sys
 
 import run_guard  # a damaged input is removed, so that the next run regenerates it
 from edmd.analysis.errors import mean_and_error  # noqa: F401  (the scripts' error bars)
-from edmd.tables import read_table, rows_by, write_csv  # noqa: F401  (the one CSV reader and writer)
+from edmd.pipeline.tables import read_table, rows_by, write_csv  # noqa: F401  (the one CSV reader and writer)
 from job_usage import record_usage  # noqa: F401  (every job of the default target)
 
 
@@ -31,9 +31,9 @@ def load_runs(snakemake, scene, datasets, attrs=()):
 
     One dict per run: the named datasets ("snapshots/positions") as arrays and the named
     attributes ("seed" of the file, "counters/wall_hits" of a group) as Python scalars.
-    Reading a few datasets with h5py directly is several times cheaper than edmd.io.read_run,
+    Reading a few datasets with h5py directly is several times cheaper than edmd.sim.runfile.read_run,
     which loads everything. A missing, truncated or incomplete file raises
-    edmd.io.RunFileError (run_guard then removes its batch so it is simulated again): an
+    edmd.sim.runfile.RunFileError (run_guard then removes its batch so it is simulated again): an
     ensemble of K seeds gets K runs or stops.
     """
     return [read_datasets(path, datasets, attrs) for path in run_files(snakemake, scene)]
@@ -41,22 +41,22 @@ def load_runs(snakemake, scene, datasets, attrs=()):
 
 def read_datasets(path, datasets, attrs=()):
     """The named datasets and attributes of one run file (see load_runs)."""
-    from edmd.io import read_datasets as read
+    from edmd.sim.runfile import read_datasets as read
 
     return read(path, datasets, attrs)
 
 
 def load_npz(path, keys=None):
     """The arrays of an .npz file of the pipeline as a dict, verified against its digest
-    (edmd.store: a damaged file raises DamagedFileError naming it; run_guard then removes it)."""
-    from edmd.store import load_arrays
+    (edmd.pipeline.arrays: a damaged file raises DamagedFileError naming it; run_guard then removes it)."""
+    from edmd.pipeline.arrays import load_arrays
 
     return load_arrays(path, keys)
 
 
 def save_npz(path, **arrays):
-    """Write arrays with their digest (edmd.store), atomically."""
-    from edmd.store import save_arrays
+    """Write arrays with their digest (edmd.pipeline.arrays), atomically."""
+    from edmd.pipeline.arrays import save_arrays
 
     save_arrays(path, **arrays)
 

@@ -5,9 +5,9 @@ import os
 import time
 
 from edmd import simulate
-from edmd.model import RunSpec
-from edmd.outputs import exit_on_sigterm
-from edmd.runner import Progress
+from edmd.sim.spec import RunSpec
+from edmd.sim.output_files import exit_on_sigterm
+from edmd.sim.runner import Progress
 from edmd.workers import run_tasks
 from job_usage import record_usage
 

@@ -3,7 +3,7 @@ normalisations, raw v~_x and the claim's u_x = v_x / sqrt(E(n) / N)
 (edmd.analysis.lorentzian.single_disk_protocol), for every scene of the stage."""
 
 from edmd.analysis.lorentzian import single_disk_protocol
-from edmd.analysis.rows import lorentzian_row
+from edmd.pipeline.rows import lorentzian_row
 from script_common import load_npz, load_runs, redirect_output, save_npz, scene_file, write_csv
 from script_common import record_usage
 

@@ -1,10 +1,10 @@
 """Simulate and analyse one job's points of a sweep, in one process.
 
 The same code as the paper's scenes, batched: each point is simulated by edmd.simulate (as
-workflow/scripts/simulate.py does) into run files of the usual layout (edmd.io), read back
+workflow/scripts/simulate.py does) into run files of the usual layout (edmd.sim.runfile), read back
 as the analysis scripts read them and analysed by the same package functions they call (the
 `*_protocol` of edmd.analysis.dissipation/spectra/pdf/displacement/lorentzian, their table
-rows from edmd.analysis.rows, with the scripts' random seeds). A point's run files live in a
+rows from edmd.pipeline.rows, with the scripts' random seeds). A point's run files live in a
 scratch folder that is removed once its rows are written: the sweep keeps only tables (one
 row per point and stage, in the columns of results/tables/<stage>.csv), and a job pays its
 imports and JIT once. timing.csv records where the job's time went (imports and compilation
@@ -22,15 +22,15 @@ import tempfile  # noqa: E402
 import numpy as np  # noqa: E402
 
 from edmd import simulate  # noqa: E402
-from edmd.analysis import rows as table_rows  # noqa: E402
+from edmd.pipeline import rows as table_rows  # noqa: E402
 from edmd.analysis.clustering import clustering_summary  # noqa: E402
 from edmd.analysis.displacement import displacement_protocol  # noqa: E402
 from edmd.analysis.dissipation import dissipation_protocol  # noqa: E402
 from edmd.analysis.lorentzian import single_disk_protocol  # noqa: E402
 from edmd.analysis.pdf import pdf_protocol  # noqa: E402
 from edmd.analysis.spectra import energy_spectrum_protocol  # noqa: E402
-from edmd.io import read_datasets  # noqa: E402
-from edmd.model import RunSpec  # noqa: E402
+from edmd.sim.runfile import read_datasets  # noqa: E402
+from edmd.sim.spec import RunSpec  # noqa: E402
 from script_common import record_usage, write_csv  # noqa: E402
 
 STAGES = ("dissipation", "energy_spectrum", "velocity_pdf", "displacement_field",

@@ -1,7 +1,7 @@
-"""results/paper/sweeps.tex: the manuscript's sweep section (edmd.sweep_summary.latex_section),
+"""results/paper/sweeps.tex: the manuscript's sweep section (edmd.pipeline.claims_map.latex_section),
 from the sweep tables and the mechanism numbers."""
 
-from edmd.sweep_summary import latex_section
+from edmd.pipeline.claims_map import latex_section
 from script_common import as_list, read_table, redirect_output
 
 FAMILIES = {

@@ -3,10 +3,10 @@ and, for points that are scenes of the paper, the paper's own tables and runs.""
 
 import os
 
-from edmd import geometry
+from edmd.sim import geometry
 from edmd.analysis.clustering import clustering_of_run_files
-from edmd.model import RunSpec
-from edmd.sweep_measures import tidy_rows
+from edmd.sim.spec import RunSpec
+from edmd.pipeline.sweep_table import tidy_rows
 from script_common import as_list, read_table, redirect_output, rows_by, write_csv
 
 # Stage tables of the analysis rules and of sweep_batch, by the claims' names.

@@ -2,7 +2,7 @@
 (edmd.analysis.pdf.pdf_protocol), for every scene of the stage."""
 
 from edmd.analysis.pdf import pdf_protocol
-from edmd.analysis.rows import pdf_row
+from edmd.pipeline.rows import pdf_row
 from script_common import load_npz, load_runs, redirect_output, save_npz, scene_file, write_csv
 from script_common import record_usage
 

@@ -97,8 +97,8 @@ def clustering_summary(snapshots, transient: int, collisions: int,
 
 def clustering_of_run_files(paths, transient: int, collisions: int,
                             disks_per_cell: float = 16.0) -> dict:
-    """clustering_summary of run files (docs/run-file.md), read through edmd.io."""
-    from ..io import read_datasets
+    """clustering_summary of run files (docs/run-file.md), read through edmd.sim.runfile."""
+    from edmd.sim.runfile import read_datasets
 
     def snapshots():
         for path in paths:

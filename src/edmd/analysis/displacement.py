@@ -397,7 +397,7 @@ def displacement_protocol(runs, transient: int, lag: int, grid: int, shuffles: i
     Returns the numbers of the scene's table row, the per-run values and the first field of
     the first run (`example`, what Fig. 6 draws).
     """
-    from .errors import mean_and_error
+    from edmd.analysis.errors import mean_and_error
 
     per_seed, example = [], None
     for run in runs:

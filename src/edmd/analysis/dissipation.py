@@ -113,7 +113,7 @@ def dissipation_protocol(log_E, stride: int, transient: int, windows: int) -> di
     Returns those arrays and numbers, with n_col, the scaled log energy log E + eps n of each
     run (analysis.scaled) and the windows' centres in collisions.
     """
-    from .scaled import scaled_log_energy
+    from edmd.analysis.scaled import scaled_log_energy
 
     log_E = np.asarray(log_E, dtype=float)
     start = transient // stride  # first entry of the observation
@@ -148,10 +148,10 @@ def dissipation_protocol(log_E, stride: int, transient: int, windows: int) -> di
 def dilute_limit(info: dict) -> float:
     """eps per collision of a dilute gas in its homogeneous cooling state, for a scene's info
     (e, r, n_disks; rough disks also kappa, beta): (1 - e^2) / (2N) for the paper's disks;
-    for rough disks the two-temperature theory's rate (edmd.rough_disks), whose
+    for rough disks the two-temperature theory's rate (edmd.analysis.kinetic_theory), whose
     infinite-inertia limit with beta = -e is that."""
     if info.get("kappa", 0) > 0:
-        from ..rough_disks import TwoTemperatureTheory
+        from edmd.analysis.kinetic_theory import TwoTemperatureTheory
 
         theory = TwoTemperatureTheory(info["r"], info["beta"], info["kappa"])
         return -theory.log_energy_slope(info["n_disks"])

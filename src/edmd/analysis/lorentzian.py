@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .spectra import power_spectrum
+from edmd.analysis.spectra import power_spectrum
 
 
 def _series(v) -> np.ndarray:
@@ -65,8 +65,8 @@ def fit_lorentzian(f, P, P_err=None, fmin=None, fmax=None) -> dict:
     A is the geometric-mean amplitude: low by ~1/(2K) for a mean of K periodograms;
     tau is unaffected. Returns dict: tau, tau_err, A, A_err, n_points, rms_log_residual.
     """
-    from .least_squares import covariance, levenberg_marquardt
-    from .spectra import fit_range
+    from edmd.analysis.least_squares import covariance, levenberg_marquardt
+    from edmd.analysis.spectra import fit_range
 
     f, P, keep = fit_range(f, P, fmin, fmax)
     fk, lp = f[keep], np.log(P[keep])
@@ -189,7 +189,7 @@ def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
     the second is reported as the first, and with w = 0 tau_slow as 2 tau_fast, the least
     it may be.
     """
-    from .least_squares import levenberg_marquardt
+    from edmd.analysis.least_squares import levenberg_marquardt
 
     t = np.asarray(lags, dtype=float)
     c = np.asarray(acf, dtype=float)
@@ -271,9 +271,9 @@ def single_disk_protocol(traces, eps, energy, transient: int, segment: int) -> d
     the motion is from one Lorentzian. Returns the arrays of the scene's lorentzian.npz
     (keys with suffix "" for u_x and "_raw") and the numbers of its table row.
     """
-    from .errors import mean_and_error
-    from .scaled import energy_normalised_velocities, scaled_velocities
-    from .spectra import fit_band
+    from edmd.analysis.errors import mean_and_error
+    from edmd.analysis.scaled import energy_normalised_velocities, scaled_velocities
+    from edmd.analysis.spectra import fit_band
 
     raw, normalised, run_dts = [], [], []
     for k, (run, e) in enumerate(zip(traces, eps)):

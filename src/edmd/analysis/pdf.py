@@ -168,8 +168,8 @@ def pdf_protocol(snapshots, eps, transient: int, collisions: int, bins: int,
     snapshots of one run are correlated). Returns the scene's pdf.npz arrays and the numbers
     of its row of the pdf table.
     """
-    from .errors import mean_and_error
-    from .scaled import scaled_velocities
+    from edmd.analysis.errors import mean_and_error
+    from edmd.analysis.scaled import scaled_velocities
 
     pooled, normalised, anisotropy = [], [], []
     for snap, e in zip(snapshots, eps):

@@ -210,7 +210,7 @@ def scaled_energy_segments(log_E, eps: float, every: int, length: int, n_segment
     """The paper's Fig. 4 sampling of one run: E~ = E exp(eps n) of the log E series `log_E`
     (starting at collision n0, one entry every `stride` collisions), one point every `every`
     entries, cut into `n_segments` segments of `length` points for `power_spectrum`."""
-    from .scaled import scaled_energy
+    from edmd.analysis.scaled import scaled_energy
 
     tilde = scaled_energy(log_E, eps, n0=n0, stride=stride)
     return sample_series(tilde, every, length, n_segments)
@@ -231,7 +231,7 @@ def energy_spectrum_protocol(log_E, eps, transient: int, stride: int, collisions
     the null carries the bend a drifting eps gives E~. Returns the arrays and numbers of the
     scene's spectrum.npz (f, power, slope, null_power, ..., fit_fmin, fit_fmax, binned_*).
     """
-    from .scaled import scaled_energy
+    from edmd.analysis.scaled import scaled_energy
 
     if sample_every % stride:
         raise ValueError(f"sample_every = {sample_every} is not a multiple of the energy "

@@ -26,8 +26,8 @@ def use_style():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .mathtext_cache import share_parsed_math
-    from .text_layout_cache import share_text_layouts
+    from edmd.plots.mathtext_cache import share_parsed_math
+    from edmd.plots.text_layout_cache import share_text_layouts
 
     plt.style.use(STYLE)
     share_parsed_math()
@@ -48,8 +48,8 @@ def save(fig, paths):
     once per state (`tick_memo`)."""
     import matplotlib as mpl
 
-    from .tick_memo import ticks_computed_once
-    from .ticks import sparse_log_minor_ticks
+    from edmd.plots.tick_memo import ticks_computed_once
+    from edmd.plots.ticks import sparse_log_minor_ticks
 
     paths = [paths] if isinstance(paths, (str, Path)) else paths
     sparse_log_minor_ticks(fig)

@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from . import panel_label, use_style
+from edmd.plots import panel_label, use_style
 
 ESTIMATORS = (
     ("eps", r"$\varepsilon$ (per collision)"),
@@ -205,7 +205,7 @@ def engine_figure(rows):
     """Collisions per CPU second (a) against N, one line per area fraction (and the two sizes
     compared at the same dynamical state, with their ratio), (b) against area
     fraction, one line per N, (c) the event-queue designs on identical runs, with the
-    brute-force engine's rate for scale. Rows as `edmd.bench` writes them (column `table`)."""
+    brute-force engine's rate for scale. Rows as `edmd.benchmarks.throughput` writes them (column `table`)."""
     plt = use_style()
     fig, axes = plt.subplots(1, 3, figsize=(7.4, 2.8), width_ratios=[1.2, 1.2, 1])
     key = "collisions_per_cpu_second"

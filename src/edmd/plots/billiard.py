@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import panel_label, use_style
+from edmd.plots import panel_label, use_style
 
 
 def billiard_figure(phi, cage, region, trajectory, area, mean_free_path):

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from . import panel_label, use_style
+from edmd.plots import panel_label, use_style
 
 
 def _disks(ax, positions, **style):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import describe, panel_label, use_style
+from edmd.plots import describe, panel_label, use_style
 
 
 def thin(n_points, most=2000):

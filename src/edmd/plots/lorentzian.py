@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import describe_pair, lowest_positive, panel_label, use_style
+from edmd.plots import describe_pair, lowest_positive, panel_label, use_style
 
 
 def lorentzian_figure(rows):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import lowest_positive, panel_label, use_style
+from edmd.plots import lowest_positive, panel_label, use_style
 
 
 def label_of(info: dict) -> str:

@@ -1,6 +1,6 @@
 """Maps of the sweeps: where each claim holds over (e, phi) and N, and the mechanism.
 
-Input: the rows of results/tables/sweep_<name>.csv (edmd.sweep_measures.tidy_rows), as dicts
+Input: the rows of results/tables/sweep_<name>.csv (edmd.pipeline.sweep_table.tidy_rows), as dicts
 with numbers as floats. Every figure marks the paper's point (the scenes of the paper's readings, given as
 `paper_scenes`) and the verdict of the claim a measure carries.
 """
@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from . import use_style
+from edmd.plots import use_style
 
 SYMBOLS = {"reproduced": ("o", "reproduced"), "not reproduced": ("x", "not reproduced"),
            "inconclusive": ("d", "inconclusive")}

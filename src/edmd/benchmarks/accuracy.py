@@ -7,7 +7,7 @@ Three measurements of run time against error, each a pure function returning row
   kurtosis of v~_x against CPU seconds, from independent seeds, varying the collisions per run
   and the number of runs. The estimators are the analysis library's (`edmd.analysis`).
 - `engine_trajectory` / `deviation` / `horizon` / `lyapunov_fit`: the engine against an
-  independent numpy re-run of the same initial state (edmd.reference.reference_run) in extended precision
+  independent numpy re-run of the same initial state (edmd.sim.reference.reference_run) in extended precision
   (`np.longdouble`, 64-bit mantissa on x86-64: 2^-64 = 5e-20 against 2^-53 = 1e-16 for float64).
   Why longdouble: the collision arithmetic needs square roots (contact times, unit normals), so
   exact rationals cannot represent it; mpmath would run at ~10^2 events/s, too slow to reach
@@ -29,14 +29,14 @@ import time
 
 import numpy as np
 
-from . import geometry
-from .analysis.dissipation import dissipation_rate
-from .analysis.pdf import excess_kurtosis, per_snapshot_normalised
-from .analysis.scaled import scaled_velocities
-from .analysis.spectra import power_spectrum, scaled_energy_segments, spectrum_slope
-from .engine import Simulation
-from .model import RunSpec
-from .runner import collect
+from edmd.sim import geometry
+from edmd.analysis.dissipation import dissipation_rate
+from edmd.analysis.pdf import excess_kurtosis, per_snapshot_normalised
+from edmd.analysis.scaled import scaled_velocities
+from edmd.analysis.spectra import power_spectrum, scaled_energy_segments, spectrum_slope
+from edmd.sim.engine import Simulation
+from edmd.sim.spec import RunSpec
+from edmd.sim.runner import collect
 
 
 def cpu_seconds() -> float:
@@ -140,7 +140,7 @@ def estimator_costs(samples, runs_per_estimate, rng, subsets: int = 200,
 
 
 # ============================================================================ 2. reference
-# The extended-precision re-run is edmd.reference.reference_run.
+# The extended-precision re-run is edmd.sim.reference.reference_run.
 
 
 def engine_trajectory(spec: RunSpec, initial, record_every: int = 1):
@@ -307,7 +307,7 @@ def stress_run(spec: RunSpec, chunks: int = 100, out=None):
         log_E_final=rows[-1]["log_E"], eps=rows[-1]["eps_so_far"],
         **{k: v for k, v in sim.counters().items()})
     if out is not None:
-        from .io import write_run
+        from edmd.sim.runfile import write_run
 
         write_run(out, collect(sim, positions, velocities, width, height))
     return rows, summary
@@ -326,14 +326,14 @@ def plain(row: dict) -> dict:
 def accuracy_of_seed(spec: RunSpec, record_every: int, threshold: float, perturbation: float,
                      fit_lo: float, fit_hi: float, brute_force_collisions: int = 0):
     """Benchmark 2 for one seed of `spec` (its collisions): the engine against the
-    long-double re-run of the same initial state (edmd.reference.reference_run), against
+    long-double re-run of the same initial state (edmd.sim.reference.reference_run), against
     itself from a state perturbed by `perturbation`, and (brute_force_collisions > 0) the
     float64 re-run against both. Returns (row, records): the seed's horizons (first record
     where the deviation exceeds `threshold`; -2: not measured), Lyapunov rates (fit between
     fit_lo and fit_hi), CPU seconds, eps and collision rate of the engine and the reference
     over the run and its second half (where the trajectories have diverged); records: the
     deviations at every `record_every` collisions."""
-    from .reference import reference_run
+    from edmd.sim.reference import reference_run
 
     e, r, n_disks, collisions = (spec.tangential_restitution, spec.normal_restitution,
                                  spec.disk_count, spec.collisions)
@@ -392,7 +392,7 @@ def accuracy_summary(runs: list[dict]) -> dict:
     table) summarised: horizons, Lyapunov rates (mean and error over seeds) and the horizon
     they predict from float64 round-off, and whether engine and reference agree on eps and
     on the collision rate (within twice their combined errors)."""
-    from .analysis.errors import mean_and_error
+    from edmd.analysis.errors import mean_and_error
 
     first = runs[0]
     col = {k: np.array([r[k] for r in runs], float) for k in runs[0] if not isinstance(

@@ -9,11 +9,11 @@ import time
 
 import numpy as np
 
-from . import geometry
-from .engine import Simulation
-from .io import Run, Snapshots, Traces, git_commit, write_run
-from .model import RunSpec
-from .outputs import claimed
+from edmd.sim import geometry
+from edmd.sim.engine import Simulation
+from edmd.sim.runfile import Run, Snapshots, Traces, git_commit, write_run
+from edmd.sim.spec import RunSpec
+from edmd.sim.output_files import claimed
 
 
 class Progress:
@@ -54,9 +54,9 @@ def simulate(spec: RunSpec, out=None, progress=None, initial=None, checkpoint=No
     `checkpoint` is a file path: if it holds a checkpoint of this same run, the run resumes
     from it (bit-identical to an uninterrupted run); while running, the state is saved
     there at most every `checkpoint_every_s` seconds; it is deleted when the run is done.
-    A checkpoint of another run or a damaged one raises edmd.io.CheckpointError and is left
+    A checkpoint of another run or a damaged one raises edmd.sim.runfile.CheckpointError and is left
     in place. The output and checkpoint locations are checked and locked before the first
-    collision (edmd.outputs); a problem raises edmd.outputs.OutputError.
+    collision (edmd.sim.output_files); a problem raises edmd.sim.output_files.OutputError.
     """
     spec.validate()
     with claimed(out, checkpoint):

@@ -12,8 +12,8 @@ import time
 
 import numpy as np
 
-from . import kernels as K
-from .model import RunSpec, SpecError
+from edmd.sim import kernels as K
+from edmd.sim.spec import RunSpec, SpecError
 
 
 CACHE_LINE = 64
@@ -200,8 +200,8 @@ class Simulation:
         return not self.queue_ready
 
     def save_checkpoint(self, path) -> None:
-        """Write every state and observer array (edmd.io: atomic, durable, checksummed)."""
-        from .io import write_checkpoint
+        """Write every state and observer array (edmd.sim.runfile: atomic, durable, checksummed)."""
+        from edmd.sim.runfile import write_checkpoint
 
         if not self.at_segment_boundary:
             raise RuntimeError("checkpoints are taken at segment boundaries only")
@@ -210,9 +210,9 @@ class Simulation:
 
     def load_checkpoint(self, path) -> None:
         """Restore a checkpoint of this same run description. One of another run, of
-        another engine version, or a damaged one raises edmd.io.CheckpointError and
+        another engine version, or a damaged one raises edmd.sim.runfile.CheckpointError and
         changes nothing."""
-        from .io import read_checkpoint
+        from edmd.sim.runfile import read_checkpoint
 
         arrays = {k: v for k, v in vars(self).items() if isinstance(v, np.ndarray)}
         values = read_checkpoint(path, self.spec, arrays)

@@ -4,7 +4,7 @@ checks: a damaged file is refused with one line naming it, never used.
 An array file stores the SHA-256 of its arrays (names, dtypes, shapes, bytes) as the array
 `__sha256__`; it is read with allow_pickle=False, so no file can run code or fail with a
 pickle traceback. It is written to a temporary file and renamed into place (`atomic_write`,
-which the tables of edmd.tables use too, with their own digest).
+which the tables of edmd.pipeline.tables use too, with their own digest).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ def arrays_digest(arrays: dict) -> str:
 
 
 def atomic_write(path, data: bytes) -> None:
-    from .io import durable_replace, removed_on_failure
+    from edmd.sim.runfile import durable_replace, removed_on_failure
 
     path = os.fspath(path)
     tmp = f"{path}.part"

@@ -3,7 +3,7 @@
 The README points at the file this writes (results/benchmarks/summary.md, rule
 bench_summary) instead of quoting numbers typed by hand, so a rerun of
 `snakemake benchmarks` on another machine or after an engine change updates every figure
-in it. Pure text from rows: the rows are what `edmd.bench`, `edmd.accuracy` and the
+in it. Pure text from rows: the rows are what `edmd.benchmarks.throughput`, `edmd.benchmarks.accuracy` and the
 benchmark scripts write.
 """
 

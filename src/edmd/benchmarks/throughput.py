@@ -21,9 +21,9 @@ import time
 
 import numpy as np
 
-from . import geometry
-from .engine import Simulation
-from .model import RunSpec
+from edmd.sim import geometry
+from edmd.sim.engine import Simulation
+from edmd.sim.spec import RunSpec
 
 DEFAULT_N = (256, 4096, 65536, 1_000_000)
 DEFAULT_AREA_FRACTIONS = (0.39, 0.72)

@@ -20,8 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from .model import RunSpec
+from edmd import __version__
+from edmd.sim.spec import RunSpec
 
 
 class RunFileError(OSError):

@@ -3,7 +3,7 @@
 Numbers in, rows out (no I/O). The measures are read from the analysis tables of the points
 (the columns of results/tables/<stage>.csv, produced by the paper's analysis scripts) and the
 clustering summary (analysis.clustering); the verdicts are those of the claims table
-(edmd.claims.build_rows), with each inelastic point as the paper's scene and its e = 1 twin
+(edmd.pipeline.claims.build_rows), with each inelastic point as the paper's scene and its e = 1 twin
 as the control. Tests: tests/test_sweeps.py.
 """
 
@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import math
 
-from .analysis.instability import alpha_effective, box_over_critical, critical_length
-from .claims import build_rows, combined
+from edmd.analysis.instability import alpha_effective, box_over_critical, critical_length
+from edmd.pipeline.claims import build_rows, combined
 
 NAN = float("nan")
 
@@ -114,7 +114,7 @@ def point_measures(point, tables, clustering, box) -> dict:
 
 
 def verdicts(points, tables, thresholds) -> dict:
-    """{scene: {claim id: verdict}} from edmd.claims, each inelastic point with its control."""
+    """{scene: {claim id: verdict}} from edmd.pipeline.claims, each inelastic point with its control."""
     readings = {p["scene"]: dict(paper=p["scene"], control=p.get("control"))
                 for p in points if not p["elastic"] and p["scene"] in tables["spectra"]}
     rows = build_rows(readings, tables, thresholds)

@@ -7,10 +7,10 @@
    value and what is allowed:
        scenes.paper_tight.colisions: unknown key (did you mean 'collisions'?); allowed here: ...
        scenes.paper_tight.tangential_restitution = 1.5: must be a number in [0, 1]
-2. the scenes completed (edmd.scenes: scene_defaults, a control or stationary scene from its
+2. the scenes completed (edmd.pipeline.scenes: scene_defaults, a control or stationary scene from its
    reading's paper scene) and the schema's defaults filled in;
 3. what one key cannot say alone (`check_cross_keys`): every scene mapped once to the
-   engine's RunSpec (edmd.scenes.run_spec) and checked by RunSpec.validate, its message
+   engine's RunSpec (edmd.pipeline.scenes.run_spec) and checked by RunSpec.validate, its message
    named as the scene's key (its memory against this machine's included); the sampling the
    analyses need; readings that pair an inelastic paper scene with an elastic control of the
    same geometry; few enough simulate jobs to plan.
@@ -27,9 +27,9 @@ import functools
 import math
 from pathlib import Path
 
-from . import scenes as scene_keys
-from .analysis.spectra import samples_for_fit
-from .model import RunSpec, SpecError
+from edmd.pipeline import scenes as scene_keys
+from edmd.analysis.spectra import samples_for_fit
+from edmd.sim.spec import RunSpec, SpecError
 
 SPEC_FIELDS = {f.name for f in dataclasses.fields(RunSpec)}
 
@@ -338,7 +338,7 @@ def _check_jobs(config: dict):
 
 
 def check_scene(name: str, scene: dict, schema, analysis: dict):
-    """One complete scene (e.g. a sweep's point, edmd.sweeps) through the checks of a config
+    """One complete scene (e.g. a sweep's point, edmd.pipeline.sweep_plan) through the checks of a config
     scene: the schema's scene definition, then its run (RunSpec) and its sampling; the
     message names `scenes.<name>.<key>`."""
     schema = load_schema(schema)

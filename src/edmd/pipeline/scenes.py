@@ -12,7 +12,7 @@ A scene's keys come from, in order of precedence:
 5. `scene_defaults:`, the keys every scene shares;
 6. the schema's defaults (workflow/schemas/config.schema.yaml, filled in by config_check).
 Mappings (`observables`) merge key by key. `run_spec` is the one mapping from a complete
-scene to the fields of the engine's RunSpec (src/edmd/model.py).
+scene to the fields of the engine's RunSpec (src/edmd/sim/spec.py).
 """
 
 from __future__ import annotations

@@ -9,7 +9,7 @@ a scene called `nan` stays a name) are never converted.
 Nothing read back is trusted blindly: a table is written (atomically) with a sidecar
 `<table>.sha256` in the format of `sha256sum` (`cd results/tables && sha256sum -c
 claims.csv.sha256` checks one by hand), and read_table refuses a table that does not match
-it with edmd.store.DamagedFileError naming the file. The jobs' usage TSVs
+it with edmd.pipeline.arrays.DamagedFileError naming the file. The jobs' usage TSVs
 (workflow/scripts/job_usage.py) carry the same digest.
 """
 
@@ -20,7 +20,7 @@ import hashlib
 import io
 import os
 
-from .store import atomic_write, refuse
+from edmd.pipeline.arrays import atomic_write, refuse
 
 TEXT_COLUMNS = ("scene", "reading", "rule", "job")
 

@@ -1,6 +1,6 @@
 """The table rows of the analysis stages: what results/tables/<stage>.csv holds for a scene.
 
-One function per stage, from the scene's info (edmd.scenes.scene_info) and its protocol's
+One function per stage, from the scene's info (edmd.pipeline.scenes.scene_info) and its protocol's
 result (analysis.dissipation/spectra/pdf/displacement/lorentzian `*_protocol`). The analysis
 scripts (workflow/scripts/<stage>.py) and the sweeps' batch jobs (workflow/scripts/
 sweep_batch.py) both build their rows here, so a sweep's point has the columns of a paper
@@ -49,7 +49,7 @@ def dissipation_row(info: dict, d: dict, run_rows: list[dict]) -> dict:
     rate that eps is compared with (analysis.dissipation.dilute_limit: (1 - e^2) / (2N), or
     the two-temperature theory's for rough disks, docs/model.md) and, for rough disks,
     kappa and beta (0 and nan for the paper's)."""
-    from .dissipation import dilute_limit
+    from edmd.analysis.dissipation import dilute_limit
 
     return dict(
         **_scene(info, "geometry", "phi", "e", "r", "n_disks"), seeds=len(run_rows),

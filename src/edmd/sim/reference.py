@@ -5,7 +5,7 @@
   collision sequence against it; the engine benchmark times it for a speed ratio.
 - `reference_run`: the same dynamics in any precision (np.longdouble by default, a 64-bit
   mantissa on x86-64: 2^-64 = 5e-20 against 2^-53 = 1e-16 for float64), O(N) per event; the
-  accuracy benchmark measures the engine's trajectory against it (edmd.accuracy).
+  accuracy benchmark measures the engine's trajectory against it (edmd.benchmarks.accuracy).
 Both: disks of radius 1 in a box with specular walls, the collision rule of docs/model.md,
 time counted in disk-disk collisions.
 """

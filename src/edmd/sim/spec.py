@@ -107,7 +107,7 @@ class RunSpec:
 
     def resources_needed(self) -> dict:
         """Bytes of memory a run of this description holds, by what holds them."""
-        from .geometry import box_size
+        from edmd.sim.geometry import box_size
 
         n, total = self.disk_count, self.collisions
         width, height = box_size(self)

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from .model import RunSpec, SpecError
+from edmd.sim.spec import RunSpec, SpecError
 
 SQRT3 = math.sqrt(3.0)
 
@@ -54,7 +54,7 @@ def random_positions(n: int, width: float, height: float, rng, walls: bool,
     generator then stands where one draw of the whole supply (max_attempts / 4 points per
     disk) would have left it, so the velocities drawn next do not depend on the block size.
     """
-    from .kernels_setup import placement_grid, random_sequential_addition
+    from edmd.sim.placement import placement_grid, random_sequential_addition
 
     lo = 1.0 if walls else 0.0
     positions = np.zeros((n, 2))
@@ -98,7 +98,7 @@ def area_fraction(n: int, width: float, height: float) -> float:
 def check_no_overlap(positions: np.ndarray, width: float, height: float, periodic: bool,
                      tolerance: float = 1e-9) -> None:
     """Raise a SpecError naming the first overlapping pair (or a disk outside the box)."""
-    from .kernels_setup import first_overlap
+    from edmd.sim.placement import first_overlap
 
     i, j = first_overlap(positions, width, height, periodic, 2.0 * (1.0 - tolerance))
     if i >= 0 and j >= 0:

@@ -15,7 +15,7 @@ scene gets value x N, so every N sees the same number of collisions per disk.
 Names derive from the values that the sweep varies (`sw_e0p5_phi1p1_tight_tr20`), so a point
 has the same name in every sweep and is simulated once. A point equal to an existing scene
 (a paper scene, after defaults) reuses that scene's name and runs. Every expanded scene is
-checked as config scenes are (the schema's scene definition, src/edmd/config_check.py), the
+checked as config scenes are (the schema's scene definition, src/edmd/pipeline/config.py), the
 message naming the sweep, the point and the key. Pure Python; tests: tests/test_sweeps.py.
 """
 
@@ -28,7 +28,7 @@ import json
 import re
 from dataclasses import dataclass, field
 
-from .config_check import ConfigError, check_scene, load_schema
+from edmd.pipeline.config import ConfigError, check_scene, load_schema
 
 # Short labels of the keys in scene names; other keys use their own name (dots -> _).
 ALIASES = {"tangential_restitution": "e", "normal_restitution": "r", "transient": "tr",

@@ -196,8 +196,8 @@ class Numbers:
 
 def geometry_rows(specs):
     """Box and area fraction of each scene, and of each reading at phi = 1."""
-    from .geometry import area_fraction, box_size
-    from .model import RunSpec
+    from edmd.sim.geometry import area_fraction, box_size
+    from edmd.sim.spec import RunSpec
 
     rows = {}
     for scene, spec in specs.items():

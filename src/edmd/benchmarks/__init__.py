@@ -1,0 +1,1 @@
+"""Benchmarks of the engine: throughput, accuracy against cost, stress runs, and their summary."""
