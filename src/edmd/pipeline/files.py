@@ -1,14 +1,10 @@
-"""Intermediate arrays (.npz) of the pipeline, written with a digest that their reader
-checks: a damaged file is refused with one line naming it, never used.
-
-An array file stores the SHA-256 of its arrays (names, dtypes, shapes, bytes) as the array
-`__sha256__`; it is read with allow_pickle=False, so no file can run code or fail with a
-pickle traceback. It is written to a temporary file and renamed into place (`atomic_write`,
-which the tables of edmd.pipeline.tables use too, with their own digest).
+"""The pipeline's intermediate files, written atomically and checked when read: arrays
+(.npz) and tables (.csv). A damaged file is refused with one line naming it, never used.
 """
 
 from __future__ import annotations
 
+import csv
 import hashlib
 import io
 import os
@@ -83,3 +79,67 @@ def load_arrays(path, keys=None) -> dict:
     if missing:
         refuse(path, f"has no array {missing[0]!r} (written by another version)")
     return {k: arrays[k] for k in keys}
+
+
+TEXT_COLUMNS = ("scene", "reading", "rule", "job")
+
+
+def _cell(text: str, column: str, text_columns):
+    if column in text_columns:
+        return text
+    if text in ("True", "False"):
+        return text == "True"
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def digest_path(path) -> str:
+    return f"{os.fspath(path)}.sha256"
+
+
+def read_table(path, delimiter: str = ",", text_columns=TEXT_COLUMNS) -> list[dict]:
+    """The rows of a CSV (or, with delimiter="\\t", TSV) file as dicts, numbers as floats,
+    checked against the digest written beside it."""
+    try:
+        with open(path, "rb") as f:
+            data = f.read()
+    except OSError as err:
+        refuse(path, f"cannot be read ({err.strerror})")
+    try:
+        with open(digest_path(path)) as f:
+            stored = f.read().split()[0]
+    except (OSError, IndexError):
+        refuse(path, f"its digest {digest_path(path)} is missing or empty")
+    if stored != hashlib.sha256(data).hexdigest():
+        refuse(path, f"damaged (does not match its digest {digest_path(path)})")
+    try:
+        rows = list(csv.DictReader(io.StringIO(data.decode(), newline=""),
+                                   delimiter=delimiter))
+    except (UnicodeError, csv.Error) as err:
+        refuse(path, f"not a readable table ({err})")
+    return [{k: _cell(v, k, text_columns) for k, v in row.items()} for row in rows]
+
+
+def rows_by(rows: list[dict], key: str = "scene") -> dict:
+    """{row[key]: row}: the rows of an analysis table by scene."""
+    return {row[key]: row for row in rows}
+
+
+def write_csv(path, rows: list[dict]) -> None:
+    """Rows as CSV, columns the union of their keys in first-seen order (a missing cell is
+    empty; no rows, an empty file); floats with full precision (repr); the digest beside it
+    (<path>.sha256)."""
+    fields = []
+    for row in rows:
+        fields += [k for k in row if k not in fields]
+    text = io.StringIO(newline="")
+    writer = csv.DictWriter(text, fieldnames=fields)
+    writer.writeheader()
+    for row in rows:
+        writer.writerow({k: (repr(v) if isinstance(v, float) else v) for k, v in row.items()})
+    data = text.getvalue().encode() if rows else b""  # no rows: an empty file
+    atomic_write(path, data)
+    atomic_write(digest_path(path),
+                 f"{hashlib.sha256(data).hexdigest()}  {os.path.basename(path)}\n".encode())
