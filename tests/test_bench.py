@@ -12,7 +12,7 @@ from edmd import simulate
 from edmd.sim.engine import Simulation
 from edmd.sim.spec import RunSpec
 from edmd.sim.reference import brute_force
-from edmd.pipeline.tables import write_csv
+from edmd.pipeline.files import write_csv
 
 THROUGHPUT_KEYS = {"N", "area_fraction", "phi", "queue", "collisions", "kernel_seconds",
                    "cpu_seconds", "collisions_per_second", "collisions_per_cpu_second",

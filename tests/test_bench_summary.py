@@ -4,7 +4,7 @@ Synthetic rows with the benchmark scripts' columns go through a CSV file and bac
 number of the page is the one in the rows (or a ratio of them), none is typed in the code."""
 
 from edmd.benchmarks.summary import summary_markdown
-from edmd.pipeline.tables import read_table, write_csv
+from edmd.pipeline.files import read_table, write_csv
 
 
 def engine_rows(rate_small=3.34e6, rate_large=1.12e6):

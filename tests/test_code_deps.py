@@ -35,7 +35,7 @@ def test_the_import_graph_of_scripts():
     assert not any("analysis" in f or "plots" in f for f in simulate)
     claims = names("claims.py")
     assert {"src/edmd/pipeline/claims.py", "workflow/scripts/script_common.py",
-            "workflow/scripts/run_guard.py", "src/edmd/pipeline/arrays.py"} <= claims
+            "workflow/scripts/run_guard.py", "src/edmd/pipeline/files.py"} <= claims
     # edmd/__init__ imports the engine lazily, inside edmd.simulate: not the claims' code.
     assert "src/edmd/sim/kernels.py" not in claims and "src/edmd/sim/runner.py" not in claims
     pdf = names("velocity_pdf.py")

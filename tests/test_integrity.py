@@ -20,8 +20,8 @@ import pytest
 import edmd
 from edmd.sim.runfile import CheckpointError, RunFileError, read_run
 from edmd.sim.spec import RunSpec
-from edmd.pipeline.arrays import DamagedFileError, load_arrays, save_arrays
-from edmd.pipeline.tables import read_table, write_csv
+from edmd.pipeline.files import DamagedFileError, load_arrays, save_arrays
+from edmd.pipeline.files import read_table, write_csv
 
 ROOT = Path(__file__).resolve().parents[1]
 EDMD = [sys.executable, "-m", "edmd.cli"]

@@ -1,6 +1,6 @@
 """The usage TSV a job writes of itself (workflow/scripts/job_usage.py): its wall time from
 the process's start, its CPU time with that of its forked workers, and a digest that
-edmd.pipeline.tables.read_table checks."""
+edmd.pipeline.files.read_table checks."""
 
 import subprocess
 import sys
@@ -9,8 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from edmd.pipeline.arrays import DamagedFileError
-from edmd.pipeline.tables import read_table
+from edmd.pipeline.files import DamagedFileError
+from edmd.pipeline.files import read_table
 
 SCRIPTS = Path(__file__).resolve().parents[1] / "workflow" / "scripts"
 

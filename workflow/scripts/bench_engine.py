@@ -7,7 +7,7 @@ from edmd.benchmarks.accuracy import plain
 from edmd.plots import save
 from edmd.plots.benchmarks import engine_figure
 from edmd.sim.reference import brute_force
-from edmd.pipeline.tables import write_csv
+from edmd.pipeline.files import write_csv
 from script_common import redirect_output
 
 redirect_output(snakemake)

@@ -5,7 +5,7 @@ import os
 import platform
 
 from edmd.benchmarks.summary import summary_markdown
-from edmd.pipeline.tables import read_table
+from edmd.pipeline.files import read_table
 from script_common import redirect_output
 
 

@@ -113,7 +113,7 @@ def figS1_lorentzian(inputs, p):
 
 def figS2_rotation(inputs, p):
     from edmd.plots.rotation import rotation_figure
-    from edmd.pipeline.tables import read_table
+    from edmd.pipeline.files import read_table
 
     energy = {scene: dict(load_npz(path), info=info) for (scene, info), path in
               zip(p["energy_scenes"].items(), inputs("series"))}

@@ -1,8 +1,8 @@
 """A job's own record of its wall time, CPU time and peak memory.
 
 Standard library only: the simulation job uses it without depending on the package's table
-code (editing that must not rerun simulations). The record is written as edmd.pipeline.tables writes
-its tables, atomically and with a `sha256sum` digest beside it, which edmd.pipeline.tables.read_table
+code (editing that must not rerun simulations). The record is written as edmd.pipeline.files writes
+its tables, atomically and with a `sha256sum` digest beside it, which edmd.pipeline.files.read_table
 checks.
 """
 

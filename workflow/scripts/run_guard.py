@@ -3,7 +3,7 @@ next run.
 
 Imported by script_common (so by every workflow script). On an uncaught edmd.sim.runfile.RunFileError
 (a run file missing, truncated, damaged or incomplete) it removes the batch folder holding
-the file, the output of rule simulate; on an uncaught edmd.pipeline.arrays.DamagedFileError (an
+the file, the output of rule simulate; on an uncaught edmd.pipeline.files.DamagedFileError (an
 analysis array or table that fails its digest) it removes that file and its digest. The
 next `snakemake` call then regenerates exactly what was removed. It exits with one line
 naming the file, in the rule log and on the terminal. What may be removed is given by
@@ -50,7 +50,7 @@ def _say(line):
 
 def _hook(kind, error, tb):
     from edmd.sim.runfile import RunFileError
-    from edmd.pipeline.arrays import DamagedFileError
+    from edmd.pipeline.files import DamagedFileError
 
     if isinstance(error, RunFileError):
         folder = _batch_folder(str(error))

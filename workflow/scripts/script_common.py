@@ -4,7 +4,7 @@ import sys
 
 import run_guard  # a damaged input is removed, so that the next run regenerates it
 from edmd.analysis.errors import mean_and_error  # noqa: F401  (the scripts' error bars)
-from edmd.pipeline.tables import read_table, rows_by, write_csv  # noqa: F401  (the one CSV reader and writer)
+from edmd.pipeline.files import read_table, rows_by, write_csv  # noqa: F401  (the one CSV reader and writer)
 from job_usage import record_usage  # noqa: F401  (every job of the default target)
 
 
@@ -48,15 +48,15 @@ def read_datasets(path, datasets, attrs=()):
 
 def load_npz(path, keys=None):
     """The arrays of an .npz file of the pipeline as a dict, verified against its digest
-    (edmd.pipeline.arrays: a damaged file raises DamagedFileError naming it; run_guard then removes it)."""
-    from edmd.pipeline.arrays import load_arrays
+    (edmd.pipeline.files: a damaged file raises DamagedFileError naming it; run_guard then removes it)."""
+    from edmd.pipeline.files import load_arrays
 
     return load_arrays(path, keys)
 
 
 def save_npz(path, **arrays):
-    """Write arrays with their digest (edmd.pipeline.arrays), atomically."""
-    from edmd.pipeline.arrays import save_arrays
+    """Write arrays with their digest (edmd.pipeline.files), atomically."""
+    from edmd.pipeline.files import save_arrays
 
     save_arrays(path, **arrays)
 
