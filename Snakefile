@@ -3,19 +3,14 @@
 #   snakemake --cores 2 --configfile config/ci.yaml    the reduced configuration
 #   snakemake --cores 2 notebooks | paper | benchmarks
 #   snakemake --cores 2 sweeps                 beyond the paper: claims over e, phi, N
-# The rule graph is the table of contents: simulate -> analyse -> figures -> claims -> paper.
+# The rule graph is the table of contents: simulate -> analyse -> table -> figures -> claims
+# -> paper.
 
 import sys
 
 from snakemake.utils import min_version
 
 min_version("9.0")
-
-# jsonschema (config validation, and nbformat for script jobs) imports the optional IRI
-# checker rfc3987_syntax, which builds a grammar at import: 1.8 s of every snakemake run,
-# even one with nothing to do. No schema here checks IRIs; None makes that import fail,
-# which jsonschema expects and skips.
-sys.modules.setdefault("rfc3987_syntax", None)
 
 # Config files are read strictly first (Snakemake's own reader keeps the last of duplicate
 # keys): a duplicate key or a YAML error stops with the file and line. A --configfile with
@@ -44,12 +39,8 @@ include: "workflow/rules/claims.smk"
 include: "workflow/rules/notebooks.smk"
 include: "workflow/rules/benchmarks.smk"
 include: "workflow/rules/paper.smk"
-include: "workflow/rules/pipeline_timing.smk"
 include: "workflow/rules/sweep_scenes.smk"
 include: "workflow/rules/sweeps.smk"
-
-
-IMPORT_CACHE.save()
 
 
 rule all:
@@ -58,16 +49,3 @@ rule all:
         all_figures(),
         f"{TABLES}/claims.csv",
         f"{TABLES}/claims.md",
-
-
-# Deleted intermediate results stop the run with the remedy (workflow/rules/common.smk).
-refuse_holes(sys.argv)
-
-
-# Snakemake's exit does not wait for its rate-limiter timer (workflow/rules/common.smk).
-onsuccess:
-    release_exit_timers(log)
-
-
-onerror:
-    release_exit_timers(log)

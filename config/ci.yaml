@@ -1,8 +1,6 @@
 # Reduced configuration for CI: same schema and scenes as config/config.yaml, N = 64 disks
 # (l_x = l_y = 8), 4 seeds, observation 40 x 64 collisions. Runs end to end in about a minute.
 
-seeds_per_job: 4
-
 scene_defaults:
   phi: 1.1
   tangential_restitution: 0.5

@@ -2,7 +2,6 @@
 # tangential restitution e = 0.5, normal restitution r = 1, observation 40 x 256 collisions.
 # Every key is documented in config/README.md; defaults live in workflow/schemas/config.schema.yaml.
 
-seeds_per_job: 10
 
 # Keys every scene shares unless it sets its own: the paper's run.
 scene_defaults:

@@ -1,29 +1,32 @@
 """Nothing silently wrong: every file the pipeline reads is verified before use.
 
 Run files and checkpoints carry HDF5 Fletcher-32 checksums per chunk and a digest of their
-attributes; analysis arrays and tables a SHA-256 digest. A damaged file is refused with one
-line naming it and the remedy; the fault-injection tests corrupt bytes at random offsets and
-require every read to either refuse or return exactly the clean content.
+attributes; analysis arrays (.npz) the zip format's CRC-32 of each member, which
+load_arrays reads to its end; tables (.csv, .tsv) their SHA-256 as their last line. A damaged
+file is refused with one line naming it and the remedy, and is left where it is; the
+fault-injection tests corrupt bytes at random offsets and require every read to either
+refuse or return exactly the clean content.
 """
 
+import hashlib
+import io
 import random
 import shutil
 import struct
 import subprocess
 import sys
+import zipfile
 from pathlib import Path
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
 import edmd
-from edmd.sim.runfile import CheckpointError, RunFileError, read_run
+from edmd.sim.runfile import CheckpointError, RunFileError, read_run, write_run
 from edmd.sim.spec import RunSpec
 from edmd.pipeline.files import DamagedFileError, load_arrays, save_arrays
-from edmd.pipeline.files import read_table, write_csv
+from edmd.pipeline.files import read_table, with_digest, write_csv
 
-ROOT = Path(__file__).resolve().parents[1]
 EDMD = [sys.executable, "-m", "edmd.cli"]
 SPEC = dict(lx=4, ly=4, collisions=3000, snapshot_every=500, trace_every=100,
             trace_disks=[0, 5], record_pressure=True, record_pairs=True)
@@ -131,9 +134,160 @@ def test_fault_injection_run_file(run_file, tmp_path):
     assert refused > 75  # most bytes of a run file matter
 
 
+def refused_naming(error_type, path, read):
+    """read() raises error_type with one line that names `path` and the remedy; the file is
+    left where it is."""
+    with pytest.raises(error_type) as err:
+        read()
+    message = str(err.value)
+    assert message.startswith(f"{path}: ") and "\n" not in message, message
+    assert "run snakemake again" in message, message
+    assert Path(path).exists()
+    return message
+
+
+def flipped(data: bytes, offset: int) -> bytes:
+    d = bytearray(data)
+    d[offset] ^= 0x01
+    return bytes(d)
+
+
+def truncated(data: bytes) -> bytes:
+    return data[:len(data) // 2]
+
+
+def zero_filled(data: bytes) -> bytes:
+    return bytes(len(data))
+
+
+# ----------------------------------------------------------------------------- run files
+def run_file_damage(data: bytes, path, how: str) -> bytes:
+    """The bytes of the run file at `path` damaged: one bit in the first chunk of a dataset,
+    in the value of an attribute, or the whole file truncated or zero-filled."""
+    import h5py
+
+    if how == "truncated":
+        return truncated(data)
+    if how == "zero-filled":
+        return zero_filled(data)
+    with h5py.File(path) as f:
+        if how == "dataset chunk":
+            chunk = f["energy/log_E"].id.get_chunk_info(0)
+            return flipped(data, chunk.byte_offset + chunk.size // 2)
+        value = {"float attribute": struct.pack("<d", float(f.attrs["box_width"])),
+                 "string attribute": f.attrs["spec"].encode()}[how]
+    assert data.count(value) == 1
+    return flipped(data, data.index(value) + len(value) // 2)
+
+
+@pytest.mark.parametrize("how", ["dataset chunk", "float attribute", "string attribute",
+                                 "truncated", "zero-filled"])
+def test_a_damaged_run_file_is_refused_naming_it(run_file, tmp_path, how):
+    bad = tmp_path / "seed1.h5"
+    bad.write_bytes(run_file_damage(run_file.read_bytes(), run_file, how))
+    message = refused_naming(RunFileError, bad, lambda: run_content(bad))
+    assert "damaged" in message or "not a readable HDF5 file" in message
+
+
+def test_a_run_file_round_trips_exactly(run_file, tmp_path):
+    again = tmp_path / "again.h5"
+    write_run(again, read_run(run_file))
+    assert_same(run_content(again), run_content(run_file))
+
+
+# ----------------------------------------------------------------------------- arrays
+ARRAYS = dict(log_E=np.random.default_rng(1).normal(size=3000), seeds=np.arange(4),
+              eps=np.array(0.0123), special=np.array([np.nan, np.inf, -0.0, 5e-324]),
+              flags=np.array([True, False]), names=np.array(["paper_tight", "elastic"]),
+              none=np.zeros((0, 2)))
+
+
+def assert_identical(got: dict, expected: dict):
+    assert got.keys() == expected.keys()
+    for k, a in expected.items():
+        assert (got[k].dtype, got[k].shape) == (a.dtype, a.shape), k
+        assert got[k].tobytes() == a.tobytes(), k
+
+
+def member_data_offset(data: bytes, name: str, nbytes: int) -> int:
+    """Where the bytes of array `name` start in an uncompressed .npz file."""
+    with zipfile.ZipFile(io.BytesIO(data)) as archive:
+        info = archive.getinfo(f"{name}.npy")
+        member = archive.read(info)
+    local = data[info.header_offset:info.header_offset + 30]
+    name_length, extra_length = struct.unpack("<HH", local[26:30])
+    start = info.header_offset + 30 + name_length + extra_length
+    return start + len(member) - nbytes
+
+
+def test_arrays_round_trip_exactly(tmp_path):
+    path = tmp_path / "energy.npz"
+    save_arrays(path, **ARRAYS)
+    assert_identical(load_arrays(path), ARRAYS)
+    assert_identical(load_arrays(path, ["seeds", "eps"]), {k: ARRAYS[k] for k in ("seeds", "eps")})
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["energy.npz"]  # nothing beside it
+
+
+@pytest.mark.parametrize("save", [np.savez, np.savez_compressed])
+def test_plain_npz_files_are_read_and_checked(tmp_path, save):
+    """Files of np.savez and np.savez_compressed read alike, and either refuses a flipped
+    byte in an array's data (for the compressed one: in the deflated stream)."""
+    path = tmp_path / "plain.npz"
+    save(path, **ARRAYS)
+    assert_identical(load_arrays(path), ARRAYS)
+    data = path.read_bytes()
+    with zipfile.ZipFile(path) as archive:
+        info = archive.getinfo("log_E.npy")
+    offset = (member_data_offset(data, "log_E", ARRAYS["log_E"].nbytes) + 1000
+              if save is np.savez else info.header_offset + 30 + len(info.filename)
+              + info.compress_size // 2)
+    path.write_bytes(flipped(data, offset))
+    refused_naming(DamagedFileError, path, lambda: load_arrays(path))
+
+
+@pytest.mark.parametrize("save", [save_arrays, np.savez_compressed])
+def test_a_wrong_crc_alone_is_refused(tmp_path, save):
+    """The CRC-32 is compared on the read path load_arrays takes: a file whose content is
+    intact but whose stored CRC of one member (local header and central directory) was
+    changed is refused, for a small member and a large one, stored or deflated."""
+    path = tmp_path / "energy.npz"
+    for name in ("eps", "log_E"):
+        save(path, **ARRAYS)
+        data = bytearray(path.read_bytes())
+        with zipfile.ZipFile(path) as archive:
+            info = archive.getinfo(f"{name}.npy")
+        crc = struct.pack("<I", info.CRC)
+        other = struct.pack("<I", info.CRC ^ 1)
+        assert data.count(crc) == 2  # local header and central directory
+        path.write_bytes(bytes(data).replace(crc, other))
+        message = refused_naming(DamagedFileError, path, lambda: load_arrays(path))
+        assert "Bad CRC-32" in message and f"{name}.npy" in message
+
+
+@pytest.mark.parametrize("how", ["flipped in data", "truncated", "zero-filled", "empty"])
+def test_a_damaged_npz_is_refused_naming_it(tmp_path, how):
+    path = tmp_path / "energy.npz"
+    save_arrays(path, **ARRAYS)
+    data = path.read_bytes()
+    damaged = {"flipped in data": lambda: flipped(
+                   data, member_data_offset(data, "log_E", ARRAYS["log_E"].nbytes) + 777),
+               "truncated": lambda: truncated(data),
+               "zero-filled": lambda: zero_filled(data),
+               "empty": lambda: b""}[how]()
+    path.write_bytes(damaged)
+    message = refused_naming(DamagedFileError, path, lambda: load_arrays(path))
+    assert message.startswith(f"{path}: damaged (")
+    assert message.endswith("delete it and run snakemake again: the rule that writes it reruns")
+    if how == "flipped in data":
+        assert "Bad CRC-32 for file 'log_E.npy'" in message
+        # Every member is checked, also when only others are asked for.
+        refused_naming(DamagedFileError, path, lambda: load_arrays(path, ["seeds"]))
+    else:
+        assert "pickle" not in message and "Traceback" not in message
+
+
 def test_fault_injection_analysis_arrays(tmp_path):
-    rng = np.random.default_rng(1)
-    arrays = dict(log_E=rng.normal(size=3000), seeds=np.arange(4), eps=np.array(0.0123))
+    arrays = {k: ARRAYS[k] for k in ("log_E", "seeds", "eps")}
     path = tmp_path / "energy.npz"
     save_arrays(path, **arrays)
     data = path.read_bytes()
@@ -147,49 +301,104 @@ def test_fault_injection_analysis_arrays(tmp_path):
             assert "snakemake" in str(err)
             refused += 1
             continue
-        assert got.keys() == arrays.keys()
-        for k in arrays:
-            np.testing.assert_array_equal(got[k], arrays[k])
+        assert_identical(got, arrays)
     assert refused > 150
 
 
-def test_a_zero_filled_npz_is_one_line_not_a_pickle_traceback(tmp_path):
-    path = tmp_path / "energy.npz"
-    save_arrays(path, x=np.arange(10.0))
-    path.write_bytes(bytes(len(path.read_bytes())))
-    with pytest.raises(DamagedFileError, match="not a readable .npz file.*zero-filled"):
-        load_arrays(path)
-    with pytest.raises(DamagedFileError, match="missing"):
+def test_missing_or_object_arrays_are_refused(tmp_path):
+    with pytest.raises(DamagedFileError, match=r"none\.npz: missing; run snakemake again"):
         load_arrays(tmp_path / "none.npz")
-
-
-def test_an_npz_without_digest_or_with_an_object_array_is_refused(tmp_path):
-    np.savez(tmp_path / "old.npz", x=np.arange(3))
-    with pytest.raises(DamagedFileError, match="no digest"):
-        load_arrays(tmp_path / "old.npz")
+    save_arrays(tmp_path / "a.npz", x=np.arange(3))
+    with pytest.raises(DamagedFileError, match="has no array 'y'"):
+        load_arrays(tmp_path / "a.npz", ["x", "y"])
     np.savez(tmp_path / "pickled.npz", x=np.array([{"a": 1}], dtype=object))
-    with pytest.raises(DamagedFileError, match="not a readable"):
+    with pytest.raises(DamagedFileError, match="array 'x' is not readable.*allow_pickle"):
         load_arrays(tmp_path / "pickled.npz")
     with pytest.raises(TypeError, match="Python objects"):
         save_arrays(tmp_path / "o.npz", x=np.array([None], dtype=object))
 
 
-def test_tables_are_verified_against_their_digest(tmp_path):
+# ----------------------------------------------------------------------------- tables
+ROWS = [{"scene": "paper_tight", "reading": "tight", "kurtosis": 0.24, "n": 3.0,
+         "ok": True, "claim": 'E ~ exp(-eps n), "e = 0.8", #1\nsecond line'},
+        {"scene": "x", "reading": "literal", "kurtosis": -0.1, "n": 1e-300, "ok": False,
+         "claim": ""}]
+
+
+def test_a_table_round_trips_exactly_with_its_digest_as_last_line(tmp_path):
     path = tmp_path / "claims.csv"
-    rows = [{"scene": "paper_tight", "kurtosis": 0.24}, {"scene": "x", "kurtosis": -0.1}]
-    write_csv(path, rows)
-    assert read_table(path) == rows
-    # sha256sum reads the sidecar too.
-    if shutil.which("sha256sum"):
-        subprocess.run(["sha256sum", "-c", "--quiet", f"{path}.sha256"], cwd=tmp_path,
-                       check=True)
-    path.write_text(path.read_text().replace("0.24", "1.87"))
-    with pytest.raises(DamagedFileError, match="claims.csv: damaged"):
-        read_table(path)
-    write_csv(path, rows)
-    Path(f"{path}.sha256").unlink()
-    with pytest.raises(DamagedFileError, match="digest .* is missing"):
-        read_table(path)
+    write_csv(path, ROWS)
+    assert read_table(path) == ROWS
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["claims.csv"]  # no sidecar
+    data = path.read_bytes()
+    body, last = data[:data.rindex(b"\n", 0, -1) + 1], data[data.rindex(b"\n", 0, -1) + 1:]
+    assert last == f"# sha256 {hashlib.sha256(body).hexdigest()}\r\n".encode()
+    write_csv(path, [])
+    assert read_table(path) == []
+
+
+def test_pandas_reads_a_table_without_its_digest_line(tmp_path):
+    pd = pytest.importorskip("pandas")
+    path = tmp_path / "claims.csv"
+    write_csv(path, ROWS)
+    frame = pd.read_csv(path, skipfooter=1, engine="python", keep_default_na=False)
+    assert frame.to_dict("records") == ROWS
+
+
+def test_a_tsv_with_its_digest_line_is_read(tmp_path):
+    """A TSV (delimiter="\\t") carries the same digest line, which with_digest appends."""
+    path = tmp_path / "all.tsv"
+    path.write_bytes(with_digest(b"s\tcpu_time\tmax_rss\n1.5\t0.7\t80.25\n"))
+    assert read_table(path, delimiter="\t") == [{"s": 1.5, "cpu_time": 0.7, "max_rss": 80.25}]
+
+
+def csv_damage(data: bytes, how: str) -> bytes:
+    return {"flipped in body": lambda: data.replace(b"0.24", b"1.24"),
+            "flipped in digest": lambda: flipped(data, len(data) - 5),
+            "truncated": lambda: truncated(data),
+            "last line cut": lambda: data[:-1],
+            "digest line removed": lambda: data[:data.rindex(b"#")],
+            "zero-filled": lambda: zero_filled(data),
+            "empty": lambda: b"",
+            "not UTF-8": lambda: None}[how]()
+
+
+@pytest.mark.parametrize("how", ["flipped in body", "flipped in digest", "truncated",
+                                 "last line cut", "digest line removed", "zero-filled",
+                                 "empty", "not UTF-8"])
+def test_a_damaged_table_is_refused_naming_it(tmp_path, how):
+    path = tmp_path / "claims.csv"
+    write_csv(path, ROWS)
+    if how == "not UTF-8":  # a body that matches its digest but is not text
+        path.write_bytes(with_digest(b"scene\n\xff\xfe\n"))
+    else:
+        path.write_bytes(csv_damage(path.read_bytes(), how))
+    message = refused_naming(DamagedFileError, path, lambda: read_table(path))
+    if how != "not UTF-8":
+        assert message.startswith(f"{path}: damaged (")
+    assert message.endswith("delete it and run snakemake again: the rule that writes it reruns")
+
+
+def test_a_missing_table_says_to_run_snakemake(tmp_path):
+    with pytest.raises(DamagedFileError, match=r"none\.csv: missing; run snakemake again"):
+        read_table(tmp_path / "none.csv")
+
+
+def test_fault_injection_tables(tmp_path):
+    path = tmp_path / "claims.csv"
+    write_csv(path, ROWS)
+    data = path.read_bytes()
+    refused = 0
+    for seed in range(200):
+        path.write_bytes(corrupt(data, seed))
+        try:
+            got = read_table(path)
+        except DamagedFileError as err:
+            assert str(err).startswith(f"{path}: ") and "\n" not in str(err)
+            refused += 1
+            continue
+        assert got == ROWS
+    assert refused > 190
 
 
 def test_fault_injection_checkpoint(tmp_path):
@@ -225,27 +434,18 @@ def test_fault_injection_checkpoint(tmp_path):
 
 
 # ----------------------------------------------------------------------------- ensembles
-def load_script_common():
-    sys.path.insert(0, str(ROOT / "workflow/scripts"))
-    hook = sys.excepthook
-    try:
-        import script_common
-    finally:
-        sys.excepthook = hook  # run_guard's hook is for workflow jobs
-    return script_common
-
-
 def test_an_ensemble_missing_a_seed_file_stops_naming_it(tmp_path, run_file):
-    """Was: the claims computed over 3 seeds of 4. Each stage gets its run files one per
-    expected seed (params.runs, from workflow/rules/common.smk): K seeds or it stops."""
-    common = load_script_common()
-    folder = tmp_path / "results/runs/paper_tight/seeds1-4"
+    """Was: the claims computed over 3 seeds of 4. Each stage gets its scene's run files one
+    per expected seed (run_files in workflow/rules/common.smk) and reads them all
+    (edmd.pipeline.stages.read_runs): K seeds or it stops, naming the missing one."""
+    from edmd.pipeline.stages import read_runs
+
+    folder = tmp_path / "results/runs/paper_tight"
     folder.mkdir(parents=True)
     files = [str(folder / f"seed{seed}.h5") for seed in (1, 2, 3, 4)]
     for seed in (1, 2, 4):
         shutil.copy(run_file, folder / f"seed{seed}.h5")
-    job = SimpleNamespace(params=SimpleNamespace(runs={"paper_tight": files}))
-    with pytest.raises(RunFileError, match=r"seed3\.h5: no such run file"):
-        common.load_runs(job, "paper_tight", ["energy/log_E"], attrs=["seed"])
+    with pytest.raises(RunFileError, match=r"seed3\.h5: no such run file; run snakemake"):
+        read_runs(files, ["energy/log_E"], attrs=["seed"])
     shutil.copy(run_file, folder / "seed3.h5")
-    assert len(common.load_runs(job, "paper_tight", ["energy/log_E"])) == 4
+    assert len(read_runs(files, ["energy/log_E"])) == 4

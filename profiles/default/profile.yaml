@@ -1,8 +1,6 @@
 # Workflow profile: Snakemake reads it on every run in this directory (its default
 # --workflow-profile), also beside --profile profiles/slurm, which it overrides key by key.
 #
-# Greedy job selection. The default ILP selection starts an external solver (CBC) each time
-# jobs are picked; this workflow has a dozen jobs, ordered by rule priorities
-# (PRIORITY in workflow/rules/common.smk), which the greedy selection follows too. Measured
-# on the paper's config: a warm rebuild about 1.4 s faster (docs/performance.md).
+# Greedy job selection: the default ILP selection starts an external solver (CBC) each time
+# jobs are picked, and a rebuild has a few hundred small jobs.
 scheduler: greedy

@@ -1,154 +1,145 @@
-# One job per analysis stage, looping over the scenes that stage serves (measured: a job costs
-# about a second of start-up and imports, so one job per scene per stage would dominate a
-# rebuild). Each stage writes one small file per scene and a summary table, one row per scene.
+# One job per analysis stage and scene: editing one scene reruns only its own analyses (and
+# what reads them). Each stage is one package function (edmd.pipeline.stages, also called by
+# the sweep jobs), run by workflow/scripts/stage.py; it writes the scene's arrays (.npz) and
+# its row of the stage's table, which rule `table` gathers over the scenes.
+
+
+def stage_params(stage, **settings):
+    """What a stage receives: the scene's description and its settings from `analysis:`."""
+    return dict(info=lambda wildcards: scene_info(wildcards.scene), **settings)
 
 
 rule dissipation:
     input:
-        unpack(runs_of(ANALYSED_ENERGY_SCENES)),
-        code=code_of("dissipation.py"),
+        runs=lambda wildcards: run_files(wildcards.scene),
+        code=code_of("stage.py"),
     output:
-        series=expand(
-            analysis_file("{scene}", "energy.npz"), scene=ANALYSED_ENERGY_SCENES
-        ),
-        runs=expand(
-            analysis_file("{scene}", "dissipation.csv"), scene=ANALYSED_ENERGY_SCENES
-        ),
-        table=f"{TABLES}/dissipation.csv",
-        usage=benchmark_tsv("dissipation"),
+        series=stage_array("dissipation", "{scene}"),
+        runs=analysis_file("{scene}", "dissipation_runs.csv"),
+        row=analysis_file("{scene}", "dissipation.csv"),
     log:
-        f"{LOGS}/analyse/dissipation.log",
-    priority: PRIORITY["dissipation"]
+        f"{LOGS}/dissipation/{{scene}}.log",
+    benchmark:
+        benchmark_tsv("dissipation", "{scene}")
     conda:
         "../envs/edmd.yaml"
     resources:
         runtime=30,
         mem_mb=4000,
     params:
-        scenes=scene_infos(ANALYSED_ENERGY_SCENES),
-        runs=run_files(ANALYSED_ENERGY_SCENES),
-        run_batches=run_batches(ANALYSED_ENERGY_SCENES),
-        windows=ANALYSIS["dissipation"]["windows"],
+        **stage_params("dissipation", windows=ANALYSIS["dissipation"]["windows"]),
     script:
-        "../scripts/dissipation.py"
+        "../scripts/stage.py"
 
 
 rule energy_spectrum:
     input:
-        series=expand(
-            analysis_file("{scene}", "energy.npz"), scene=ANALYSED_SPECTRUM_SCENES
-        ),
-        code=code_of("energy_spectrum.py"),
+        series=stage_array("dissipation", "{scene}"),
+        code=code_of("stage.py"),
     output:
-        spectra=expand(
-            analysis_file("{scene}", "spectrum.npz"), scene=ANALYSED_SPECTRUM_SCENES
-        ),
-        table=f"{TABLES}/spectra.csv",
-        usage=benchmark_tsv("energy_spectrum"),
+        spectrum=stage_array("energy_spectrum", "{scene}"),
+        row=analysis_file("{scene}", "spectra.csv"),
     log:
-        f"{LOGS}/analyse/energy_spectrum.log",
-    priority: PRIORITY["energy_spectrum"]
+        f"{LOGS}/energy_spectrum/{{scene}}.log",
+    benchmark:
+        benchmark_tsv("energy_spectrum", "{scene}")
     conda:
         "../envs/edmd.yaml"
     resources:
         runtime=30,
         mem_mb=4000,
     params:
-        scenes=scene_infos(ANALYSED_SPECTRUM_SCENES),
-        sample_every=ANALYSIS["spectrum"]["sample_every"],
-        window=ANALYSIS["spectrum"]["window"],
-        fit_bins=ANALYSIS["spectrum"]["fit_bins"],
-        null_repeats=ANALYSIS["spectrum"]["null_repeats"],
-        null_windows=ANALYSIS["spectrum"]["null_windows"],
+        **stage_params("energy_spectrum", **ANALYSIS["spectrum"]),
     script:
-        "../scripts/energy_spectrum.py"
+        "../scripts/stage.py"
 
 
 rule velocity_pdf:
     input:
-        unpack(runs_of(ANALYSED_SNAPSHOT_SCENES)),
-        series=expand(
-            analysis_file("{scene}", "energy.npz"), scene=ANALYSED_SNAPSHOT_SCENES
-        ),
-        code=code_of("velocity_pdf.py"),
+        runs=lambda wildcards: run_files(wildcards.scene),
+        series=stage_array("dissipation", "{scene}"),
+        code=code_of("stage.py"),
     output:
-        pdfs=expand(analysis_file("{scene}", "pdf.npz"), scene=ANALYSED_SNAPSHOT_SCENES),
-        table=f"{TABLES}/pdf.csv",
-        usage=benchmark_tsv("velocity_pdf"),
+        pdf=stage_array("velocity_pdf", "{scene}"),
+        row=analysis_file("{scene}", "pdf.csv"),
     log:
-        f"{LOGS}/analyse/velocity_pdf.log",
-    priority: PRIORITY["velocity_pdf"]
+        f"{LOGS}/velocity_pdf/{{scene}}.log",
+    benchmark:
+        benchmark_tsv("velocity_pdf", "{scene}")
     conda:
         "../envs/edmd.yaml"
     resources:
         runtime=30,
         mem_mb=4000,
     params:
-        scenes=scene_infos(ANALYSED_SNAPSHOT_SCENES),
-        runs=run_files(ANALYSED_SNAPSHOT_SCENES),
-        run_batches=run_batches(ANALYSED_SNAPSHOT_SCENES),
-        bins=ANALYSIS["pdf"]["bins"],
-        range=ANALYSIS["pdf"]["range"],
+        **stage_params("velocity_pdf", **ANALYSIS["pdf"]),
     script:
-        "../scripts/velocity_pdf.py"
+        "../scripts/stage.py"
 
 
 rule displacement_field:
     input:
-        unpack(runs_of(ANALYSED_SNAPSHOT_SCENES)),
-        code=code_of("displacement_field.py"),
+        runs=lambda wildcards: run_files(wildcards.scene),
+        code=code_of("stage.py"),
     output:
-        fields=expand(
-            analysis_file("{scene}", "displacement.npz"),
-            scene=ANALYSED_SNAPSHOT_SCENES,
-        ),
-        table=f"{TABLES}/displacement.csv",
-        usage=benchmark_tsv("displacement_field"),
+        field=stage_array("displacement_field", "{scene}"),
+        row=analysis_file("{scene}", "displacement.csv"),
     log:
-        f"{LOGS}/analyse/displacement_field.log",
-    priority: PRIORITY["displacement_field"]
+        f"{LOGS}/displacement_field/{{scene}}.log",
+    benchmark:
+        benchmark_tsv("displacement_field", "{scene}")
     conda:
         "../envs/edmd.yaml"
     resources:
         runtime=30,
         mem_mb=4000,
     params:
-        scenes=scene_infos(ANALYSED_SNAPSHOT_SCENES),
-        runs=run_files(ANALYSED_SNAPSHOT_SCENES),
-        run_batches=run_batches(ANALYSED_SNAPSHOT_SCENES),
-        lag_snapshots=ANALYSIS["displacement"]["lag_snapshots"],
-        grid=ANALYSIS["displacement"]["grid"],
-        shuffles=ANALYSIS["displacement"]["shuffles"],
-        levels=ANALYSIS["displacement"]["levels"],
+        **stage_params("displacement_field", **ANALYSIS["displacement"]),
     script:
-        "../scripts/displacement_field.py"
+        "../scripts/stage.py"
 
 
 rule single_disk_spectrum:
     input:
-        unpack(runs_of(ANALYSED_TRACE_SCENES)),
-        series=expand(
-            analysis_file("{scene}", "energy.npz"), scene=ANALYSED_TRACE_SCENES
-        ),
-        code=code_of("single_disk_spectrum.py"),
+        runs=lambda wildcards: run_files(wildcards.scene),
+        series=stage_array("dissipation", "{scene}"),
+        code=code_of("stage.py"),
     output:
-        spectra=expand(
-            analysis_file("{scene}", "lorentzian.npz"), scene=ANALYSED_TRACE_SCENES
-        ),
-        table=f"{TABLES}/lorentzian.csv",
-        usage=benchmark_tsv("single_disk_spectrum"),
+        spectrum=stage_array("single_disk_spectrum", "{scene}"),
+        row=analysis_file("{scene}", "lorentzian.csv"),
     log:
-        f"{LOGS}/analyse/single_disk_spectrum.log",
-    priority: PRIORITY["single_disk_spectrum"]
+        f"{LOGS}/single_disk_spectrum/{{scene}}.log",
+    benchmark:
+        benchmark_tsv("single_disk_spectrum", "{scene}")
     conda:
         "../envs/edmd.yaml"
     resources:
         runtime=30,
         mem_mb=4000,
     params:
-        scenes=scene_infos(ANALYSED_TRACE_SCENES),
-        runs=run_files(ANALYSED_TRACE_SCENES),
-        run_batches=run_batches(ANALYSED_TRACE_SCENES),
-        segment=ANALYSIS["lorentzian"]["segment"],
+        **stage_params("single_disk_spectrum", **ANALYSIS["lorentzian"]),
     script:
-        "../scripts/single_disk_spectrum.py"
+        "../scripts/stage.py"
+
+
+# A stage's table: one row per scene it serves, in config order.
+rule table:
+    input:
+        lambda wildcards: [
+            analysis_file(scene, f"{wildcards.table}.csv")
+            for scene in STAGE_SCENES[STAGE_TABLES[wildcards.table]]
+        ],
+        code=code_of("table.py"),
+    output:
+        stage_table("{table}"),
+    log:
+        f"{LOGS}/table/{{table}}.log",
+    wildcard_constraints:
+        table="|".join(STAGE_TABLES),
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=5,
+        mem_mb=500,
+    script:
+        "../scripts/table.py"

@@ -176,14 +176,23 @@ rule bench_stress:
         "../scripts/bench_stress.py"
 
 
-# Every job of the default target writes a usage TSV under results/benchmarks/<rule>/;
-# this rule collects exactly those of the current DAG: {TSV: (rule, job)}.
-RULE_TIME_FILES = {
-    benchmark_tsv("simulate", job): ("simulate", job) for job in simulate_jobs()
-} | {
-    benchmark_tsv(rule): (rule, "all")
-    for rule in [*ANALYSIS_RULES, *figure_jobs(), "claims"]
-}
+# Every job of the default target records itself (Snakemake's benchmark: directive, under
+# results/benchmarks/jobs/<rule>/); this rule collects exactly those of the current DAG:
+# {TSV: (rule, job)}.
+RULE_TIME_FILES = (
+    {
+        benchmark_tsv("simulate", f"{scene}/seed{seed}"): ("simulate", f"{scene}/seed{seed}")
+        for scene in SCENES
+        for seed in scene_seeds(scene)
+    }
+    | {
+        benchmark_tsv(stage, scene): (stage, scene)
+        for stage, scenes in STAGE_SCENES.items()
+        for scene in scenes
+    }
+    | {benchmark_tsv("figures", name): (name, name) for name in FIGURE_NAMES}
+    | {benchmark_tsv("claims", "claims"): ("claims", "claims")}
+)
 
 
 rule bench_rule_times:

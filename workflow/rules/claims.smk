@@ -4,11 +4,7 @@
 
 rule claims:
     input:
-        dissipation=f"{TABLES}/dissipation.csv",
-        spectra=f"{TABLES}/spectra.csv",
-        pdf=f"{TABLES}/pdf.csv",
-        displacement=f"{TABLES}/displacement.csv",
-        lorentzian=f"{TABLES}/lorentzian.csv",
+        **{table: stage_table(table) for table in STAGE_TABLES},
         code=code_of("claims.py"),
     output:
         csv=report(
@@ -17,10 +13,10 @@ rule claims:
             category="Claims",
         ),
         md=f"{TABLES}/claims.md",
-        usage=benchmark_tsv("claims"),
     log:
         f"{LOGS}/claims.log",
-    priority: PRIORITY["claims"]
+    benchmark:
+        benchmark_tsv("claims", "claims")
     conda:
         "../envs/edmd.yaml"
     resources:

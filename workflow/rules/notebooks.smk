@@ -1,12 +1,12 @@
 # The exploration notebook, executed so CI proves it still runs (`snakemake notebooks`).
 # The executed copy is the notebook rule's log (results/notebooks/explore_run.ipynb, the
 # name the README gives it); explore_run.txt is its declared output.
-# Not in the default target: starting a Jupyter kernel costs seconds of a warm rebuild.
+# Not in the default target: it starts a Jupyter kernel, and what it shows is in the figures.
 
 
 rule explore_run:
     input:
-        run=lambda wildcards: batch_dirs(PAPER_SCENES[0])[0],
+        run=run_files(PAPER_SCENES[0])[0],
         series=analysis_file(PAPER_SCENES[0], "energy.npz"),
         code=code_of("../notebooks/explore_run.py.ipynb"),
     output:

@@ -6,11 +6,7 @@
 rule paper_numbers:
     input:
         claims=f"{TABLES}/claims.csv",
-        dissipation=f"{TABLES}/dissipation.csv",
-        spectra=f"{TABLES}/spectra.csv",
-        pdf=f"{TABLES}/pdf.csv",
-        displacement=f"{TABLES}/displacement.csv",
-        lorentzian=f"{TABLES}/lorentzian.csv",
+        **{table: stage_table(table) for table in STAGE_TABLES},
         code=code_of("paper_numbers.py"),
     output:
         numbers=f"{PAPER}/numbers.tex",
@@ -30,7 +26,6 @@ rule paper_numbers:
         analysis=ANALYSIS,
         figures=config["figures"],
         thresholds=config["claims"],
-        seeds_per_job=config["seeds_per_job"],
     script:
         "../scripts/paper_numbers.py"
 

@@ -18,17 +18,6 @@ SWEEP_SCENES.update(SWEEP_PLAN.scenes)
 # The sweep wildcard matches only the sweeps' names (never e.g. results/tables/sweep_x.csv
 # of something else).
 SWEEP_NAMES = "|".join(SWEEP_PLAN.points) or "(?!)"
-# The paper's tables a sweep reads for its points that are paper scenes (by claims' names;
-# the rules are those of workflow/rules/analyse.smk).
-PAPER_TABLES = {
-    "dissipation": "dissipation",
-    "spectra": "energy_spectrum",
-    "pdf": "velocity_pdf",
-    "displacement": "displacement_field",
-    "lorentzian": "single_disk_spectrum",
-}
-
-
 def sweep_cost(scene):
     """Collisions simulated for a scene, plus its observation again for the analysis."""
     s = scene_config(scene)
@@ -99,14 +88,9 @@ def sweep_table_inputs(wildcards):
     sweep = wildcards.sweep
     inputs = {"jobs": sweep_job_dirs(sweep)}
     if SWEEP_PLAN.scene_names(sweep, reused=True):
-        inputs.update(
-            {
-                f"paper_{k}": getattr(rules, r).output.table
-                for k, r in PAPER_TABLES.items()
-            }
-        )
+        inputs.update({f"paper_{k}": stage_table(k) for k in STAGE_TABLES})
         for scene in sweep_reused_snapshots(sweep):
-            inputs[f"runs_{scene}"] = batch_dirs(scene)
+            inputs[f"runs_{scene}"] = run_files(scene)
     return inputs
 
 

@@ -3,9 +3,9 @@
 # Each sweep expands into scenes (workflow/rules/sweep_scenes.smk); a point equal to a config
 # scene reuses that scene's runs and tables. New points are batched into jobs of near-equal
 # cost (sweeps.<name>.jobs): a job simulates its points with edmd.simulate and analyses them
-# with the package functions the analysis scripts call (the `*_protocol` functions and
-# edmd.pipeline.rows), in one process (workflow/scripts/sweep_batch.py), so the imports and
-# the JIT are paid once per job, not once per point and stage.
+# with the stage functions of the analysis rules (edmd.pipeline.stages), in one process
+# (workflow/scripts/sweep_batch.py): a sweep has hundreds of points, and a job per point
+# and stage would pay its imports and the JIT thousands of times.
 
 
 rule sweep_batch:
@@ -13,9 +13,10 @@ rule sweep_batch:
         code=code_of("sweep_batch.py"),
     output:
         job=directory(sweep_job_dir("{sweep}", "{job}")),
-        usage=benchmark_tsv("sweep_batch", "{sweep}/{job}"),
     log:
         f"{LOGS}/sweeps/{{sweep}}/{{job}}.log",
+    benchmark:
+        benchmark_tsv("sweep_batch", "{sweep}/{job}")
     wildcard_constraints:
         sweep=SWEEP_NAMES,
         job=r"job\d+",
@@ -61,10 +62,9 @@ rule sweep_table:
         points=lambda wildcards: sweep_points(wildcards.sweep),
         reused=lambda wildcards: SWEEP_PLAN.scene_names(wildcards.sweep, reused=True),
         # The run files of its points that are paper scenes and record snapshots.
-        runs=lambda wildcards: run_files(sweep_reused_snapshots(wildcards.sweep)),
-        run_batches=lambda wildcards: run_batches(
-            sweep_reused_snapshots(wildcards.sweep)
-        ),
+        runs=lambda wildcards: {
+            scene: run_files(scene) for scene in sweep_reused_snapshots(wildcards.sweep)
+        },
         thresholds=config["claims"],
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"

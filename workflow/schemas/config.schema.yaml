@@ -8,48 +8,6 @@ additionalProperties: false
 required: [scenes, readings]
 
 properties:
-  seeds_per_job:
-    type: integer
-    minimum: 1
-    maximum: 1000000
-    default: 10
-    description: >
-      Seeds simulated one after another in one job. Large values make a local rebuild
-      fast (one process pays its imports once); 1 gives one job per seed for a cluster.
-
-  batches_per_job:
-    type: integer
-    minimum: 1
-    default: 12
-    description: >
-      Seed batches (of seeds_per_job seeds of one scene) simulated in one job, across
-      scenes in config order, on threads_per_job cores. Each job pays about a second of
-      imports and numba start; 1 (with seeds_per_job 1) gives one job per seed for a
-      cluster.
-
-  threads_per_job:
-    type: integer
-    minimum: 1
-    maximum: 64
-    default: 2
-    description: >
-      Cores of a simulation job and of a figure job: its seeds (figures) are run by that
-      many worker processes forked from the job's process, which share its imports. Jobs
-      get at most the --cores of the run.
-
-  figure_jobs:
-    type: integer
-    minimum: 1
-    maximum: 8
-    default: 2
-    description: >
-      Jobs (Python processes) that draw the figures. With two or more, the figures that
-      read no analysis (fig1, fig7) are a job of their own, run on one core beside the
-      analyses; the others are cut, in the order their inputs are ready, into consecutive
-      shares of near-equal drawing time, each drawn on threads_per_job cores. A process
-      costs about a second of imports; 8 gives one job per figure, so restyling one figure
-      redraws it alone.
-
   readings:
     type: object
     description: >
@@ -191,6 +149,13 @@ properties:
             description: >
               windows of the drift-aware null (increments shuffled only within each window,
               so every window keeps its own eps)
+          null_seed:
+            type: integer
+            minimum: 0
+            default: 19950101
+            description: >
+              seed of the shuffled-increment nulls: each scene draws them from a generator
+              started from it
       pdf:
         type: object
         additionalProperties: false
@@ -238,6 +203,13 @@ properties:
             description: >
               scales of the vortex number: level 0 the whole box, level k ~ 2^k sub-boxes
               along the shorter side
+          null_seed:
+            type: integer
+            minimum: 0
+            default: 19950102
+            description: >
+              seed of the shuffled displacement fields: each scene draws them from a
+              generator started from it
       lorentzian:
         type: object
         additionalProperties: false
@@ -353,7 +325,7 @@ $defs:
         minimum: 1
         maximum: 1000000
         default: 10
-        description: number of runs (the simulate jobs, seeds / seeds_per_job, are bounded too)
+        description: number of runs (one simulate job each; their total is bounded too)
       first_seed: {type: integer, minimum: 0, maximum: 4611686018427387904, default: 1}
       transient:
         type: integer

@@ -7,7 +7,8 @@ import numpy as np
 from edmd.benchmarks import accuracy as A
 from edmd.sim import geometry
 from edmd.sim.spec import RunSpec
-from script_common import redirect_output, write_csv
+from edmd.pipeline.files import write_csv
+from script_common import redirect_output
 
 redirect_output(snakemake)
 p = snakemake.params

@@ -4,7 +4,8 @@ ensemble agreement of eps and of the collision rate (engine against the longdoub
 from edmd.benchmarks.accuracy import accuracy_summary, plain
 from edmd.plots import save
 from edmd.plots.benchmarks import accuracy_figure
-from script_common import read_table, redirect_output, write_csv
+from edmd.pipeline.files import read_table, write_csv
+from script_common import redirect_output
 
 redirect_output(snakemake)
 summary, runs_all, records_all = [], [], []

@@ -7,7 +7,8 @@ from edmd.benchmarks.accuracy import estimator_costs, estimator_samples, plain
 from edmd.sim.spec import RunSpec
 from edmd.plots import save
 from edmd.plots.benchmarks import estimator_figure
-from script_common import redirect_output, write_csv
+from edmd.pipeline.files import write_csv
+from script_common import redirect_output
 
 redirect_output(snakemake)
 p = snakemake.params

@@ -1,11 +1,12 @@
 """Benchmark 4: wall time of the pipeline split by rule, from the usage TSV each job of the
-default target writes of itself (s, cpu_time, max_rss; workflow/scripts/job_usage.py)."""
+default target (Snakemake's benchmark: directive: s, cpu_time, max_rss)."""
 
 import math
 
 from edmd.plots import save
 from edmd.plots.benchmarks import pipeline_figure
-from script_common import read_table, redirect_output, write_csv
+from edmd.pipeline.files import write_csv
+from script_common import benchmark_rows, redirect_output
 
 
 def number(row, key):
@@ -18,7 +19,7 @@ rows = []
 # Only the jobs of the current DAG (params.jobs: the rule and job of each TSV, in order):
 # stale TSVs of other configs or batch layouts would mislead.
 for path, (rule, job) in zip(snakemake.input.tsv, snakemake.params.jobs):
-    for row in read_table(path, delimiter="\t"):  # each job's own (job_usage.py)
+    for row in benchmark_rows(path):  # Snakemake's benchmark: TSV
         rows.append(dict(rule=rule, job=job, wall_s=float(row["s"]),
                          cpu_s=number(row, "cpu_time"), max_rss_mb=number(row, "max_rss"),
                          source=path))

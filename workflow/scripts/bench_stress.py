@@ -8,7 +8,8 @@ from edmd.sim.runfile import read_run
 from edmd.sim.spec import RunSpec
 from edmd.plots import save
 from edmd.plots.benchmarks import stress_figure
-from script_common import redirect_output, write_csv
+from edmd.pipeline.files import write_csv
+from script_common import redirect_output
 
 redirect_output(snakemake)
 p = snakemake.params

@@ -1,22 +1,16 @@
 """The manuscript's generated files (numbers.tex, claims_table.tex, verdicts.tex) from the
 tables and the scenes' parameters: edmd.pipeline.manuscript.manuscript_files."""
 
+from edmd.pipeline.files import read_table
 from edmd.pipeline.manuscript import manuscript_files
-from script_common import read_table, redirect_output
 
 TABLES = ("dissipation", "spectra", "pdf", "displacement", "lorentzian")
 
-
-def main(snakemake):
-    redirect_output(snakemake)
+with open(snakemake.log[0], "w") as log:
     tables = {name: read_table(snakemake.input[name]) for name in TABLES}
     claims = read_table(snakemake.input.claims)
     files = manuscript_files(tables, claims, snakemake.params)
     for name in ("numbers", "claims", "verdicts"):
         with open(snakemake.output[name], "w") as f:
             f.write(files[name])
-    print(f"{files['count']} numbers, {len(claims)} claims")
-
-
-if "snakemake" in globals():
-    main(snakemake)
+    print(f"{files['count']} numbers, {len(claims)} claims", file=log)

@@ -1,14 +1,13 @@
 """Simulate and analyse one job's points of a sweep, in one process.
 
 The same code as the paper's scenes, batched: each point is simulated by edmd.simulate (as
-workflow/scripts/simulate.py does) into run files of the usual layout (edmd.sim.runfile), read back
-as the analysis scripts read them and analysed by the same package functions they call (the
-`*_protocol` of edmd.analysis.dissipation/spectra/pdf/displacement/lorentzian, their table
-rows from edmd.pipeline.rows, with the scripts' random seeds). A point's run files live in a
-scratch folder that is removed once its rows are written: the sweep keeps only tables (one
-row per point and stage, in the columns of results/tables/<stage>.csv), and a job pays its
-imports and JIT once. timing.csv records where the job's time went (imports and compilation
-vs simulation and analysis), the input of the sweep benchmark.
+workflow/scripts/simulate.py does) into run files of the usual layout (edmd.sim.runfile) and
+analysed by the stage functions the analysis rules call (edmd.pipeline.stages), with the
+same settings and null seeds. A point's run files live in a scratch folder that is removed
+once its rows are written: the sweep keeps only tables (one row per point and stage, in the
+columns of results/tables/<stage>.csv), and a job pays its imports and JIT once.
+timing.csv records where the job's time went (imports and compilation vs simulation and
+analysis), the input of the sweep benchmark.
 """
 
 import time
@@ -18,97 +17,50 @@ START = time.perf_counter()
 import os  # noqa: E402
 import shutil  # noqa: E402
 import tempfile  # noqa: E402
-
-import numpy as np  # noqa: E402
+from contextlib import redirect_stdout  # noqa: E402
 
 from edmd import simulate  # noqa: E402
-from edmd.pipeline import rows as table_rows  # noqa: E402
-from edmd.analysis.clustering import clustering_summary  # noqa: E402
-from edmd.analysis.displacement import displacement_protocol  # noqa: E402
-from edmd.analysis.dissipation import dissipation_protocol  # noqa: E402
-from edmd.analysis.lorentzian import single_disk_protocol  # noqa: E402
-from edmd.analysis.pdf import pdf_protocol  # noqa: E402
-from edmd.analysis.spectra import energy_spectrum_protocol  # noqa: E402
-from edmd.sim.runfile import read_datasets  # noqa: E402
+from edmd.pipeline import stages  # noqa: E402
+from edmd.pipeline.files import write_csv  # noqa: E402
 from edmd.sim.spec import RunSpec  # noqa: E402
-from script_common import record_usage, write_csv  # noqa: E402
 
 STAGES = ("dissipation", "energy_spectrum", "velocity_pdf", "displacement_field",
           "single_disk_spectrum")
-# The random seeds of workflow/scripts/energy_spectrum.py and displacement_field.py (a point
-# gets the nulls it would get as the only scene of those scripts).
-SPECTRUM_SEED, DISPLACEMENT_SEED = 19950101, 19950102
 
 
-def read_runs(files, datasets, attrs=()):
-    return [read_datasets(path, datasets, attrs) for path in files]
-
-
-def analyse_point(point, files, disks_per_cell) -> tuple[dict, dict | None]:
+def analyse_point(point, files, scratch, disks_per_cell) -> tuple[dict, dict | None]:
     """({stage: table row}, clustering row or None) of one point whose run files (ordered by
     seed) are `files`: the stages the analysis rules (workflow/rules/analyse.smk) run for a
     scene recording these observables, and the clustering measure of its snapshots."""
     info, obs, a = point["info"], point["observables"], point["analysis"]
-    out, clustering = {}, None
-    if "energy" in obs:
-        runs = read_runs(files, ["energy/log_E"], ["seed", "collisions_per_second",
-                                                  "energy/stride", "counters/wall_hits",
-                                                  "counters/disk_collisions"])
-        stride = int(runs[0]["energy/stride"])
-        log_E = np.array([run["energy/log_E"] for run in runs])
-        d = dissipation_protocol(log_E, stride, info["transient"],
-                                 a["dissipation"]["windows"])
-        out["dissipation"] = table_rows.dissipation_row(
-            info, d, table_rows.dissipation_run_rows(runs, d))
-        eps = d["eps_runs"]
-        if not point["elastic"]:
-            s = a["spectrum"]
-            spectrum = energy_spectrum_protocol(
-                log_E, eps, info["transient"], stride, info["collisions"], s["sample_every"],
-                s["window"], s["fit_bins"], s["null_repeats"], s["null_windows"],
-                np.random.default_rng(SPECTRUM_SEED))
-            out["energy_spectrum"] = table_rows.spectrum_row(info, spectrum)
-    if "snapshots" in obs:
-        runs = read_runs(files, ["snapshots/n_col", "snapshots/velocities",
-                                 "snapshots/log_velocity_unit", "snapshots/positions"],
-                         ["seed", "box_width", "box_height"])
-        if "energy" in obs:
-            snaps = [{k: run[f"snapshots/{k}"] for k in ("n_col", "velocities",
-                                                         "log_velocity_unit")} for run in runs]
-            pdf = pdf_protocol(snaps, eps, info["transient"], info["collisions"],
-                               a["pdf"]["bins"], a["pdf"]["range"])
-            out["velocity_pdf"] = table_rows.pdf_row(info, pdf)
-        x = a["displacement"]
-        fields = [dict(run, n_col=run["snapshots/n_col"], positions=run["snapshots/positions"])
-                  for run in runs]
-        disp = displacement_protocol(fields, info["transient"], x["lag_snapshots"], x["grid"],
-                                     x["shuffles"], x["levels"],
-                                     np.random.default_rng(DISPLACEMENT_SEED))
-        out["displacement_field"] = table_rows.displacement_row(info, disp,
-                                                                x["lag_snapshots"])
-        clustering = dict(scene=info["scene"], **clustering_summary(
-            ((run["snapshots/n_col"], run["snapshots/positions"], float(run["box_width"]),
-              float(run["box_height"])) for run in runs),
-            info["transient"], info["collisions"], disks_per_cell))
-    if "traces" in obs and "energy" in obs:
-        runs = read_runs(files, ["traces/n_col", "traces/velocities",
-                                 "traces/log_velocity_unit"], ["seed", "n_disks"])
-        traces = [dict(n_disks=run["n_disks"], **{k.split("/")[1]: run[k] for k in run
-                                                  if k.startswith("traces/")}) for run in runs]
-        lz = single_disk_protocol(traces, eps, dict(n_col=d["n_col"], log_E=log_E),
-                                  info["transient"], a["lorentzian"]["segment"])
-        out["single_disk_spectrum"] = table_rows.lorentzian_row(info, lz)
-    return out, clustering
+    inputs = dict(runs=files, series=os.path.join(scratch, "energy.npz"))
+    settings = dict(dissipation=a["dissipation"], energy_spectrum=a["spectrum"],
+                    velocity_pdf=a["pdf"], displacement_field=a["displacement"],
+                    single_disk_spectrum=a["lorentzian"],
+                    clustering=dict(disks_per_cell=disks_per_cell))
+    wanted = dict(dissipation="energy" in obs,
+                  energy_spectrum="energy" in obs and not point["elastic"],
+                  velocity_pdf="energy" in obs and "snapshots" in obs,
+                  displacement_field="snapshots" in obs,
+                  single_disk_spectrum="energy" in obs and "traces" in obs,
+                  clustering="snapshots" in obs)
+    out = {}
+    for stage, needed in wanted.items():
+        if needed:
+            results = stages.STAGES[stage](inputs, dict(settings[stage], info=info))
+            if stage == "dissipation":  # the energy series the later stages read
+                stages.write(results, dict(series=inputs["series"]))
+            out[stage] = results["row"][0]
+    return {k: v for k, v in out.items() if k != "clustering"}, out.get("clustering")
 
 
 def main(snakemake):
-    record_usage(snakemake)
     p = snakemake.params
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)
     tables = {name: [] for name in STAGES}
     clustering, timing = [], []
-    with open(snakemake.log[0], "w") as log:
+    with open(snakemake.log[0], "w") as log, redirect_stdout(log):
         # Compile (or load) the kernels once, on a tiny run: counted as overhead.
         simulate(RunSpec.from_dict(dict(lx=4, ly=4, collisions=200)))
         ready = time.perf_counter()
@@ -125,8 +77,8 @@ def main(snakemake):
                     collisions += spec.collisions
                 t1 = time.perf_counter()
                 files = [os.path.join(runs, f"seed{seed}.h5") for seed in point["seeds"]]
-                stages, cluster = analyse_point(point, files, p.disks_per_cell)
-                for stage, row in stages.items():
+                stages_rows, cluster = analyse_point(point, files, scratch, p.disks_per_cell)
+                for stage, row in stages_rows.items():
                     tables[stage].append(row)
                 if cluster:
                     clustering.append(cluster)
@@ -138,7 +90,7 @@ def main(snakemake):
                                overhead_s=0.0))
             print(f"{scene}: {collisions} collisions in {t1 - t0:.2f} s, analysis "
                   f"{t2 - t1:.2f} s", file=log, flush=True)
-        # A stage no point of the job has gets an empty table (with its digest).
+        # A stage no point of the job has gets an empty table.
         for stage, rows in tables.items():
             write_csv(os.path.join(out, f"{stage}.csv"), rows)
         write_csv(os.path.join(out, "clustering.csv"), clustering)

@@ -4,14 +4,15 @@ last row is the whole sweep: the span of its jobs and the summed split."""
 
 import os
 
-from script_common import as_list, read_table, redirect_output, write_csv
+from edmd.pipeline.files import read_table, write_csv
+from script_common import as_list, benchmark_rows, redirect_output
 
 
 def main(snakemake):
     redirect_output(snakemake)
     rows, starts, ends = [], [], []
     for folder, tsv in zip(as_list(snakemake.input.jobs), as_list(snakemake.input.tsv)):
-        bench = read_table(tsv, delimiter="\t")[0]  # the job's own (job_usage.py)
+        bench = benchmark_rows(tsv)[0]  # Snakemake's benchmark: TSV
         # cpu_time: the job's CPU seconds; on a shared machine the wall time is longer by
         # the share of a core it got (mean_load, percent).
         wall, cpu = float(bench["s"]), float(bench["cpu_time"])

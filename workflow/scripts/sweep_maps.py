@@ -3,7 +3,8 @@ measures against N for a sweep over the system size."""
 
 from edmd.plots import save
 from edmd.plots.sweeps import phase_map_figure, size_figure
-from script_common import read_table, redirect_output
+from edmd.pipeline.files import read_table
+from script_common import redirect_output
 
 
 def main(snakemake):

@@ -2,7 +2,8 @@
 from the sweep tables and the mechanism numbers."""
 
 from edmd.pipeline.claims_map import latex_section
-from script_common import as_list, read_table, redirect_output
+from edmd.pipeline.files import read_table
+from script_common import as_list, redirect_output
 
 FAMILIES = {
     "dissipation": r"$\varepsilon$ over its dilute (molecular-chaos) value $(1-e^2)/2N$, and "

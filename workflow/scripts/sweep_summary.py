@@ -4,7 +4,8 @@ numbers (results/tables/sweeps_mechanism.csv), from every sweep's tidy table."""
 from edmd.plots import save
 from edmd.plots.sweeps import mechanism_figure
 from edmd.pipeline.claims_map import claims_map_markdown, mechanism_stats, points, verdict_counts
-from script_common import as_list, read_table, redirect_output, write_csv
+from edmd.pipeline.files import read_table, write_csv
+from script_common import as_list, redirect_output
 
 
 def main(snakemake):

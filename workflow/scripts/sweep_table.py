@@ -7,7 +7,8 @@ from edmd.sim import geometry
 from edmd.analysis.clustering import clustering_of_run_files
 from edmd.sim.spec import RunSpec
 from edmd.pipeline.sweep_table import tidy_rows
-from script_common import as_list, read_table, redirect_output, rows_by, write_csv
+from edmd.pipeline.files import read_table, rows_by, write_csv
+from script_common import as_list, redirect_output
 
 # Stage tables of the analysis rules and of sweep_batch, by the claims' names.
 STAGES = {"dissipation": "dissipation", "spectra": "energy_spectrum", "pdf": "velocity_pdf",

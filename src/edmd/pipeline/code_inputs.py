@@ -10,19 +10,13 @@ files (e.g. a matplotlib style) in its folder. A package `__init__.py` that impo
 inside a function (edmd.simulate) brings those imports only to the files that import that
 function by name: every analysis imports the package, not the engine behind
 `edmd.simulate`.
-
-Parsing the package's files is most of what this costs (0.3 s of every Snakemake start);
-an `ImportCache` keeps each file's imports between runs.
 """
 
 from __future__ import annotations
 
 import ast
 import functools
-import hashlib
 import json
-import os
-import tempfile
 from pathlib import Path
 
 PACKAGE = "edmd"
@@ -104,9 +98,9 @@ def _imports(tree: ast.Module, this: str | None, is_package: bool):
 
 
 @functools.lru_cache(maxsize=None)
-def _file_imports(path: Path, this: str | None, is_package: bool, stamp: tuple):
-    """_imports of every source of `path`, parsed once per version of the file (`stamp`:
-    mtime and size): the Snakefile asks for the same modules once per rule."""
+@functools.lru_cache(maxsize=None)  # the Snakefile asks for the same modules once per rule
+def _file_imports(path: Path, this: str | None, is_package: bool):
+    """_imports of every source of `path`."""
     names, lazy = set(), {}
     for source in _sources(path):
         found_names, functions = _imports(ast.parse(source), this, is_package)
@@ -115,80 +109,9 @@ def _file_imports(path: Path, this: str | None, is_package: bool, stamp: tuple):
     return frozenset(names), lazy
 
 
-# Cached imports are those of this version of the parser (this file).
-_PARSER = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-
-
-class ImportCache:
-    """Each file's imports (`_file_imports`), kept between runs in a JSON file.
-
-    An entry is used only for the same file with the same mtime (ns) and size, read by the
-    same version of this module; anything else, a missing file or one that does not parse
-    as a cache, means parsing the file again. `save` writes the file (atomically, and only
-    if an entry changed); a cache that cannot be written is simply not kept."""
-
-    def __init__(self, path):
-        self.path = Path(path)
-        self.entries: dict = {}
-        self._read: dict = {}  # path -> (module, is_package, stamp), imports: this process
-        self.changed = False
-        try:
-            data = json.loads(self.path.read_text())
-            if data.get("parser") == _PARSER and isinstance(data.get("files"), dict):
-                self.entries = data["files"]
-        except (OSError, ValueError, AttributeError):
-            pass
-
-    def imports(self, path: Path, this: str | None, is_package: bool, stamp: tuple):
-        """`_file_imports` of the file, from the cache when its entry is for this stamp."""
-        key, tag = str(path), (this, is_package, stamp)
-        known = self._read.get(key)
-        if known is None or known[0] != tag:
-            known = self._read[key] = (tag, self._stored(key, tag) or self._parse(key, tag))
-        return known[1]
-
-    def _stored(self, key: str, tag: tuple):
-        entry = self.entries.get(key)
-        this, is_package, stamp = tag
-        if not (isinstance(entry, dict) and entry.get("stamp") == list(stamp)
-                and entry.get("module") == this and entry.get("is_package") == is_package):
-            return None
-        try:
-            return (frozenset(entry["names"]),
-                    {name: set(names) for name, names in entry["lazy"].items()})
-        except (KeyError, TypeError, AttributeError):
-            return None
-
-    def _parse(self, key: str, tag: tuple):
-        this, is_package, stamp = tag
-        names, lazy = _file_imports(Path(key), this, is_package, stamp)
-        self.entries[key] = dict(stamp=list(stamp), module=this, is_package=is_package,
-                                 names=sorted(names),
-                                 lazy={name: sorted(found) for name, found in lazy.items()})
-        self.changed = True
-        return names, lazy
-
-    def save(self) -> None:
-        if not self.changed:
-            return
-        tmp = None
-        try:  # a temporary file of its own (cluster jobs share the folder), then renamed
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            fd, tmp = tempfile.mkstemp(dir=self.path.parent, prefix=self.path.name + ".")
-            with os.fdopen(fd, "w") as out:
-                json.dump(dict(parser=_PARSER, files=self.entries), out)
-            os.replace(tmp, self.path)
-            self.changed = False
-        except OSError:
-            if tmp is not None:
-                Path(tmp).unlink(missing_ok=True)
-
-
-def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR,
-                     cache: ImportCache | None = None) -> list[Path]:
+def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR) -> list[Path]:
     """Sorted files (package modules, their packages' __init__.py and data files, helper
-    modules beside the scripts) that the scripts import, directly or not. `cache`: an
-    ImportCache to take each file's imports from (and to add them to)."""
+    modules beside the scripts) that the scripts import, directly or not."""
     package_dir = Path(package_dir).resolve()
     todo = [Path(s).resolve() for s in scripts]
     helpers_dirs = {p.parent for p in todo}
@@ -205,10 +128,7 @@ def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR,
             seen.add(item)
             this = _module_name(item, package_dir)
             is_package = item.name == "__init__.py"
-            stat = item.stat()
-            stamp = (stat.st_mtime_ns, stat.st_size)
-            names, functions = (cache.imports if cache is not None else _file_imports)(
-                item, this, is_package, stamp)
+            names, functions = _file_imports(item, this, is_package)
             names = set(names)
             if is_package and this:
                 lazy[this] = functions

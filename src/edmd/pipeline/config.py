@@ -324,17 +324,15 @@ MAX_SIMULATE_JOBS = 2000
 
 
 def _check_jobs(config: dict):
-    """Few enough seed batches (simulate jobs with batches_per_job 1) to plan; the memory
-    of each scene's runs is bounded by
-    RunSpec.validate (_check_run_spec)."""
-    k = config["seeds_per_job"]
-    jobs = sum(-(-s["seeds"] // k) for s in config["scenes"].values())
-    if jobs > MAX_SIMULATE_JOBS:
-        seeds = sum(s["seeds"] for s in config["scenes"].values())
-        need = -(-seeds // MAX_SIMULATE_JOBS)
-        _fail("seeds_per_job", k, f">= {need}: {seeds} seeds in batches of {k} make {jobs} "
-              f"simulate jobs, more than the {MAX_SIMULATE_JOBS} Snakemake plans in seconds "
-              "(about 3 ms each)")
+    """Few enough runs (one simulate job per seed) to plan; the memory of each scene's runs
+    is bounded by RunSpec.validate (_check_run_spec)."""
+    seeds = {name: s["seeds"] for name, s in config["scenes"].items()}
+    if sum(seeds.values()) > MAX_SIMULATE_JOBS:
+        most = max(seeds, key=seeds.get)
+        _fail(f"scenes.{most}.seeds", seeds[most],
+              f"fewer seeds: the scenes' {sum(seeds.values())} seeds are as many simulate "
+              f"jobs (one per seed), more than the {MAX_SIMULATE_JOBS} Snakemake plans in "
+              "seconds (about 3 ms each)")
 
 
 def check_scene(name: str, scene: dict, schema, analysis: dict):

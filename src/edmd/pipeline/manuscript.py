@@ -309,7 +309,7 @@ def verdict_list(rows):
 def manuscript_files(tables: dict, claims: list[dict], p) -> dict:
     """{"numbers", "claims", "verdicts"}: the text of the three files. tables: {name: rows}
     of the analysis tables; claims: the rows of claims.csv; p: the scenes' parameters
-    (attributes scenes, specs, readings, analysis, figures, thresholds, seeds_per_job)."""
+    (attributes scenes, specs, readings, analysis, figures, thresholds)."""
     numbers = Numbers()
     for table, rows in tables.items():
         for row in rows:
@@ -340,6 +340,5 @@ def manuscript_files(tables: dict, claims: list[dict], p) -> dict:
         for row, entries in values.items():
             numbers.put_row(table, row, entries)
     numbers.put_row("thresholds", "claims", p.thresholds)
-    numbers.put_row("config", "run", {"seeds_per_job": p.seeds_per_job})
     return dict(numbers=numbers.tex(), claims=claims_table(claims),
                 verdicts=verdict_list(claims), count=len(numbers.entries))
