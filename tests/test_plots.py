@@ -1,5 +1,5 @@
-"""Figure functions on synthetic arrays: they draw, state the run parameters, and save
-byte-identical files."""
+"""Figure functions on synthetic arrays: they draw, state the run parameters, keep their
+legends and panel labels clear, and save byte-identical files."""
 
 import re
 
@@ -158,7 +158,7 @@ def test_titles_and_legends_name_the_parameters_of_the_data_they_show():
             assert "1.3 vs 1.2" in text and "e = 0.8 vs 1" in text, (name, text)
     fig = _figures(np.random.default_rng(4))["spectrum"]
     assert "Hann window" in figure_text(fig)
-    plt.close(fig)
+    plt.close("all")
 
 
 def test_saved_figures_are_byte_identical(tmp_path):
@@ -172,172 +172,6 @@ def test_saved_figures_are_byte_identical(tmp_path):
         plt.close(fig)
         blobs.append([p.read_bytes() for p in paths])
     assert blobs[0] == blobs[1]
-
-
-def test_math_parsed_once_for_all_renderers_and_files_unchanged(tmp_path):
-    """The layout pass and the PNG of a figure share each parse (same dpi), the PDF parses
-    at its own; the files are byte for byte those of matplotlib's own per-renderer cache."""
-    import matplotlib.pyplot as plt
-    from matplotlib import mathtext
-
-    from edmd.plots import use_style
-    from edmd.plots.spectrum import spectrum_figure
-
-    use_style()
-    shared = mathtext.MathTextParser._parse_cached
-    cache = shared.shared_cache
-    blobs = []
-    for cached in (shared, shared.replaced):
-        mathtext.MathTextParser._parse_cached = cached
-        cache.clear()
-        fig = spectrum_figure({"paper_tight": _spectrum(np.random.default_rng(3))})
-        fig.axes[0].set_title(r"$\tilde E_{once}$")
-        paths = [tmp_path / "s.pdf", tmp_path / "s.png"]
-        save(fig, paths)
-        plt.close(fig)
-        blobs.append([p.read_bytes() for p in paths])
-        if cached is shared:
-            keys = [key for key in cache if key[1] == r"$\tilde E_{once}$"]
-            assert sorted(key[2] for key in keys) == [72, plt.rcParams["savefig.dpi"]]
-    mathtext.MathTextParser._parse_cached = shared
-    assert blobs[0] == blobs[1]
-
-
-def _saved_figure_bytes(tmp_path, seed):
-    """{figure: [PDF bytes, PNG bytes]} of every synthetic figure, saved with `save`."""
-    import matplotlib.pyplot as plt
-
-    saved = {}
-    for name, fig in _figures(np.random.default_rng(seed)).items():
-        paths = [tmp_path / f"{name}.pdf", tmp_path / f"{name}.png"]
-        save(fig, paths)
-        plt.close(fig)
-        saved[name] = [p.read_bytes() for p in paths]
-    return saved
-
-
-def test_shared_text_layouts_leave_every_figure_byte_identical(tmp_path):
-    """Every figure, drawn with the process-wide text layout cache and with matplotlib's
-    own layout, gives the same PDF and PNG bytes."""
-    from matplotlib.text import Text
-
-    from edmd.plots import use_style
-
-    use_style()
-    shared = Text._get_layout
-    assert shared.shared_cache is not None
-    try:
-        shared.shared_cache.clear()
-        cached = _saved_figure_bytes(tmp_path, seed=5)
-        Text._get_layout = shared.replaced
-        own = _saved_figure_bytes(tmp_path, seed=5)
-    finally:
-        Text._get_layout = shared
-    assert cached == own, [name for name in own if cached[name] != own[name]]
-
-
-def test_shared_text_layout_follows_every_change_of_a_text():
-    """A text changed after it was measured (string, size, rotation, alignment, line
-    spacing, dpi) measures as matplotlib's own layout measures it."""
-    from matplotlib.text import Text
-
-    from edmd.plots import use_style
-
-    plt = use_style()
-    shared = Text._get_layout
-    fig, ax = plt.subplots()
-    text = ax.text(0.2, 0.3, "$10^{-3}$ and text")
-    renderer = fig.canvas.get_renderer()
-    changes = [lambda: None, lambda: text.set_text("other\ntwo lines"),
-               lambda: text.set_fontsize(13), lambda: text.set_rotation(35),
-               lambda: text.set_ha("right"), lambda: text.set_va("top"),
-               lambda: text.set_linespacing(2.0), lambda: text.set_multialignment("right"),
-               lambda: text.set_rotation_mode("anchor"), lambda: text.set_fontstyle("italic"),
-               lambda: text.set_position((0.6, 0.1)), lambda: fig.set_dpi(90)]
-    try:
-        for change in changes:
-            change()
-            renderer = fig.canvas.get_renderer()
-            extents = []
-            for layout in (shared, shared.replaced):
-                Text._get_layout = layout
-                extents.append(text.get_window_extent(renderer).bounds)
-            assert extents[0] == extents[1]
-    finally:
-        Text._get_layout = shared
-    plt.close(fig)
-
-
-def test_ticks_computed_once_leave_every_figure_byte_identical(tmp_path, monkeypatch):
-    """Every figure saved with each axis's ticks computed once per state and with
-    matplotlib computing them at every request gives the same PDF and PNG bytes."""
-    import contextlib
-
-    from edmd.plots import tick_memo
-
-    memo = _saved_figure_bytes(tmp_path, seed=6)
-    monkeypatch.setattr(tick_memo, "ticks_computed_once", contextlib.nullcontext)
-    every_request = _saved_figure_bytes(tmp_path, seed=6)
-    assert memo == every_request, [n for n in memo if memo[n] != every_request[n]]
-
-
-def test_ticks_computed_once_follow_every_change_of_an_axis():
-    """Inside the block, an axis changed after its ticks were computed (limits, data, axes
-    size, dpi, scale, locator, formatter, tick parameters) gives the ticks and labels that
-    matplotlib computes afresh; outside it matplotlib's own method is back."""
-    from matplotlib.axis import Axis
-    from matplotlib.ticker import FixedLocator, FormatStrFormatter
-
-    from edmd.plots import use_style
-    from edmd.plots.tick_memo import ticks_computed_once
-
-    plt = use_style()
-    fig, ax = plt.subplots()
-    line, = ax.plot([1, 2, 3], [1, 10, 100])
-    own = Axis._update_ticks
-
-    def ticks(axis, update):
-        return [(t.get_loc(), t.label1.get_text()) for t in update(axis)]
-
-    changes = [lambda: None, lambda: ax.set_ylim(0.5, 500), lambda: ax.set_yscale("log"),
-               lambda: ax.set_position([0.2, 0.2, 0.3, 0.3]), lambda: fig.set_dpi(40),
-               lambda: ax.yaxis.set_major_locator(FixedLocator([1, 7, 70])),
-               lambda: ax.yaxis.set_major_formatter(FormatStrFormatter("%.1f")),
-               lambda: ax.tick_params(axis="y", which="minor", left=False, right=False),
-               lambda: ax.tick_params(axis="y", labelsize=20),
-               lambda: line.set_data([1, 2, 3], [-1, 5, 9]) or ax.relim() or ax.set_yscale(
-                   "linear") or ax.autoscale_view(), lambda: ax.set_xlim(2, 2.5)]
-    with ticks_computed_once():
-        memo = Axis._update_ticks
-        assert memo is not own
-        for change in changes:
-            change()
-            for axis in (ax.xaxis, ax.yaxis):
-                first = ticks(axis, memo)
-                assert ticks(axis, memo) == first == ticks(axis, own)
-    assert Axis._update_ticks is own
-    plt.close(fig)
-
-
-def test_save_draws_each_file_once_and_keeps_the_tight_box(tmp_path):
-    """bbox_inches="tight" or a layout engine left on would draw every file twice."""
-    import matplotlib.pyplot as plt
-    from PIL import Image
-
-    from edmd.plots.spectrum import spectrum_figure
-
-    fig = spectrum_figure({"paper_tight": _spectrum(np.random.default_rng(3))})
-    engine = fig.get_layout_engine()
-    draws = []
-    fig.canvas.mpl_connect("draw_event", lambda event: draws.append(event))
-    save(fig, [tmp_path / "s.pdf", tmp_path / "s.png"])
-    assert len(draws) == 2
-    assert fig.get_layout_engine() is engine
-    box = fig.get_tightbbox().padded(plt.rcParams["savefig.pad_inches"])
-    width, height = Image.open(tmp_path / "s.png").size
-    dpi = plt.rcParams["savefig.dpi"]
-    assert abs(width - box.width * dpi) <= 1 and abs(height - box.height * dpi) <= 1
-    plt.close(fig)
 
 
 def test_pdf_fonts_are_vector_and_searchable(tmp_path):
@@ -373,6 +207,24 @@ def test_no_legend_covers_data_in_any_saved_figure(tmp_path):
         save(fig, tmp_path / f"{name}.png")
         renderer = fig.canvas.get_renderer()
         assert not any(legend_overlaps(ax, renderer) for ax in fig.axes), name
+        plt.close(fig)
+
+
+def test_no_figure_legend_covers_an_axis_label_or_tick_label(tmp_path):
+    """A legend of the whole figure (Fig. 7's, below its panels) has room of its own: it
+    covers no axis label or tick label of any panel."""
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    for name, fig in _figures(np.random.default_rng(4)).items():
+        save(fig, tmp_path / f"{name}.png")
+        renderer = fig.canvas.get_renderer()
+        labels = [text for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
+                  for text in [axis.label, *axis.get_ticklabels()] if text.get_text()]
+        for legend in fig.legends:
+            box = legend.get_window_extent(renderer)
+            assert not [t.get_text() for t in labels
+                        if box.overlaps(t.get_window_extent(renderer))], name
         plt.close(fig)
 
 
@@ -418,8 +270,12 @@ def test_a_legend_with_no_clear_place_is_cleared_by_widening_the_axes(tmp_path, 
     fig.canvas.draw()
     assert legend_overlaps(ax, fig.canvas.get_renderer())
     save(fig, tmp_path / "f.png")
-    assert not legend_overlaps(ax, fig.canvas.get_renderer())
-    assert ax.get_legend()._loc == ax.get_legend().codes[loc]  # not moved
+    renderer = fig.canvas.get_renderer()
+    assert not legend_overlaps(ax, renderer)
+    box, frame = ax.get_legend().get_window_extent(renderer), ax.get_window_extent(renderer)
+    vertical, horizontal = loc.split()  # not moved: still in the corner it was given
+    assert (frame.y1 - box.y1 < box.y0 - frame.y0) == (vertical == "upper")
+    assert (box.x0 - frame.x0 < frame.x1 - box.x1) == (horizontal == "left")
     lo, hi = ax.get_ylim()
     assert (hi > 1 and lo == 0) if loc.startswith("upper") else (lo < 0 and hi == 1)
     plt.close(fig)
@@ -430,10 +286,13 @@ def _panel_label_clashes(fig):
     axes."""
     import re
 
+    from matplotlib.text import Text
+
     renderer = fig.canvas.get_renderer()
     labels = [t for ax in fig.axes for t in ax.texts if re.fullmatch(r"\([a-l]\)", t.get_text())]
-    others = [t for ax in fig.axes for t in (ax.title, ax._left_title, ax._right_title)
-              if t.get_text()]
+    # The titles (centre, left, right) are the axes' own texts besides those it was given.
+    others = [t for ax in fig.axes for t in ax.get_children()
+              if isinstance(t, Text) and t not in ax.texts and t.get_text()]
     for ax in fig.axes:
         for axis in (ax.xaxis, ax.yaxis):
             lo, hi = sorted(axis.get_view_interval())

@@ -7,7 +7,8 @@ import math
 
 import numpy as np
 
-from edmd.plots import panel_label, use_style
+from edmd.plots.labels import panel_label
+from edmd.plots.style import use_style
 
 ESTIMATORS = (
     ("eps", r"$\varepsilon$ (per collision)"),

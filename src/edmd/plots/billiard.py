@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from edmd.plots import panel_label, use_style
+from edmd.plots.labels import panel_label
+from edmd.plots.style import use_style
 
 
 def billiard_figure(phi, cage, region, trajectory, area, mean_free_path):
@@ -47,7 +48,8 @@ def billiard_figure(phi, cage, region, trajectory, area, mean_free_path):
             if lab not in labels:
                 handles.append(h)
                 labels.append(lab)
-    fig.legend(handles, labels, loc="lower center", ncol=3, bbox_to_anchor=(0.5, -0.08))
+    # Below the panels, in room the constrained layout keeps for it (clear of the x labels).
+    fig.legend(handles, labels, loc="outside lower center", ncol=3)
     panel_label(ax, "a")
     panel_label(zoom, "b")
     fig.suptitle(f"Fig. 7  Dispersing billiard on the tight lattice, $\\phi$ = {phi:g}: "

@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from edmd.plots import panel_label, use_style
+from edmd.plots.labels import panel_label
+from edmd.plots.style import use_style
 
 
 def _disks(ax, positions, **style):

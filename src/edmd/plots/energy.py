@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from edmd.plots import describe, panel_label, use_style
+from edmd.plots.labels import describe, panel_label
+from edmd.plots.style import use_style
 
 
 def thin(n_points, most=2000):

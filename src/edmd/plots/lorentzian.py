@@ -5,7 +5,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from edmd.plots import describe_pair, lowest_positive, panel_label, use_style
+from edmd.plots.labels import describe_pair, panel_label
+from edmd.plots.limits import lowest_positive
+from edmd.plots.style import use_style
 
 
 def lorentzian_figure(rows):

@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from edmd.plots import lowest_positive, panel_label, use_style
+from edmd.plots.labels import panel_label
+from edmd.plots.limits import lowest_positive
+from edmd.plots.style import use_style
 
 
 def label_of(info: dict) -> str:

@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from edmd.plots import use_style
+from edmd.plots.style import use_style
 
 SYMBOLS = {"reproduced": ("o", "reproduced"), "not reproduced": ("x", "not reproduced"),
            "inconclusive": ("d", "inconclusive")}
