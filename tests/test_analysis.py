@@ -448,18 +448,24 @@ def test_energy_normalised_velocities_remove_the_global_energy():
 
 
 def test_two_timescale_fit_recovers_a_slow_component_and_rejects_a_spurious_one():
+    # An exact two-exponential autocorrelation: w, tau_slow, tau_fast to 1e-6, identified.
     t = np.arange(0, 3000, 8.0)
-    c = 0.6 * np.exp(-t / 90.0) + 0.4 * np.exp(-t / 1100.0)
-    fit = lorentzian.two_timescale_fit(t, c)
-    assert np.isclose(fit["tau_fast"], 90.0, rtol=1e-3)
-    assert np.isclose(fit["tau_slow"], 1100.0, rtol=1e-3)
-    assert np.isclose(fit["slow_weight"], 0.4, rtol=1e-3)
+    for w, ts, tf in ((0.4, 1100.0, 90.0), (0.1, 400.0, 50.0), (0.7, 600.0, 20.0)):
+        fit = lorentzian.two_timescale_fit(t, w * np.exp(-t / ts) + (1 - w) * np.exp(-t / tf))
+        assert fit["slow_weight"] == pytest.approx(w, rel=1e-6)
+        assert fit["tau_slow"] == pytest.approx(ts, rel=1e-6)
+        assert fit["tau_fast"] == pytest.approx(tf, rel=1e-6)
+        assert fit["slow_weight_identified"] and not fit["on_bound"]
+    # One exponential: no slow weight, on the bound w = 0, so not identified.
     single = lorentzian.two_timescale_fit(t, np.exp(-t / 100.0))
-    assert single["slow_weight"] < 1e-3 and np.isclose(single["tau_fast"], 100.0, rtol=1e-3)
+    assert single["slow_weight"] == 0.0 and single["tau_fast"] == pytest.approx(100.0, rel=1e-6)
+    assert single["on_bound"] and not single["slow_weight_identified"]
     # AR(1) data: a single time scale, no slow weight beyond the noise.
     rng = np.random.default_rng(23)
     lags, acf = lorentzian.autocorrelation(ar1(rng, 20.0, 2**14, 8).T, max_lag=150)
-    assert lorentzian.two_timescale_fit(lags, acf.mean(axis=0))["slow_weight"] < 0.05
+    ar = lorentzian.two_timescale_fit(lags, acf.mean(axis=0))
+    assert ar["slow_weight"] < 0.05
+    assert not ar["slow_weight_identified"] or ar["slow_weight"] < 2 * ar["slow_weight_err"]
 
 
 def test_windowed_shuffled_null_keeps_each_windows_rate():
@@ -661,6 +667,9 @@ def test_the_single_disk_protocol_recovers_the_time_of_an_exponential_memory():
     assert d["tau_acf"] == pytest.approx(tau, rel=0.1)
     assert d["tau"] == pytest.approx(np.sqrt(rho) * dt / (1 - rho), rel=0.15)
     assert d["slow_weight"] < 0.1
+    # One time scale: the slow weight is not identified, or consistent with 0.
+    assert isinstance(d["slow_weight_identified"], bool)
+    assert not d["slow_weight_identified"] or d["slow_weight"] < 2 * d["slow_weight_err"]
 
 
 # The spectrum's nulls, computed run by run with all repeats at once, equal the row-by-row
@@ -753,3 +762,122 @@ def test_each_runs_two_timescale_fit_is_that_of_its_own_autocorrelation():
         own_lags, own_c = lorentzian.autocorrelation(u, max_lag=min(len(u) // 4, 4 * segment))
         own = lorentzian.two_timescale_fit(own_lags * 8.0, own_c.mean(axis=0))
         assert np.array_equal(list(fit.values()), list(own.values()), equal_nan=True)
+
+
+# ---------------------------------------------------------------- the fits through scipy
+
+
+def test_noisy_lorentzian_recovers_tau_within_its_error():
+    # A mean of K = 16 periodograms: P = A / (1 + (2 pi f tau)^2) times Gamma(K, 1/K) noise.
+    rng = np.random.default_rng(31)
+    f, K, tau = np.linspace(0, 0.5, 257), 16, 12.0
+    fits = [lorentzian.fit_lorentzian(f, lorentzian.lorentzian(f, 3.0, tau)
+                                      * rng.gamma(K, 1.0 / K, f.size)) for _ in range(200)]
+    taus, errs = np.array([r["tau"] for r in fits]), np.array([r["tau_err"] for r in fits])
+    assert abs(taus[0] - tau) < 3 * errs[0]
+    assert abs(np.mean(taus) - tau) < 3 * np.std(taus) / np.sqrt(taus.size)  # no bias
+    assert np.std(taus) == pytest.approx(np.mean(errs), rel=0.2)  # the error bar is right
+    assert 0.55 < np.mean(np.abs(taus - tau) < errs) < 0.8  # ~68% within one error
+
+
+def test_lorentzian_errors_are_curve_fits_pcov():
+    from scipy.optimize import curve_fit
+
+    rng = np.random.default_rng(32)
+    f = np.linspace(0, 0.5, 300)
+    P = lorentzian.lorentzian(f, 2.0, 7.0) * np.exp(0.1 * rng.normal(size=f.size))
+    fit = lorentzian.fit_lorentzian(f, P)
+    popt, pcov = curve_fit(lambda x, la, lt: la - np.log1p((2 * np.pi * x * np.exp(lt)) ** 2),
+                           f[1:], np.log(P[1:]), p0=(0.0, 1.0))
+    assert fit["tau"] == pytest.approx(np.exp(popt[1]), rel=1e-6)
+    assert fit["tau_err"] == pytest.approx(np.exp(popt[1]) * np.sqrt(pcov[1, 1]), rel=1e-4)
+    # Given P_err, an absolute error scale: the error does not follow the residuals.
+    absolute = lorentzian.fit_lorentzian(f, P, P_err=0.2 * P)
+    assert absolute["tau_err"] == pytest.approx(2 * fit["tau_err"] * 0.1
+                                                / np.std(np.log(P[1:]) - popt[0]
+                                                         + np.log1p((2 * np.pi * f[1:]
+                                                                     * np.exp(popt[1])) ** 2),
+                                                         ddof=2), rel=1e-3)
+
+
+def test_one_exponential_has_a_single_reported_form():
+    # Both w = 0 and w = 1 describe one exponential: it is reported with w = 0, on a bound.
+    t = np.arange(0, 2000, 8.0)
+    for tau in (30.0, 100.0, 400.0):
+        fit = lorentzian.two_timescale_fit(t, np.exp(-t / tau))
+        assert fit["slow_weight"] == 0.0 and fit["tau_fast"] == pytest.approx(tau, rel=1e-6)
+        assert fit["tau_slow"] == 2.0 * fit["tau_fast"]
+        assert fit["on_bound"] and not fit["slow_weight_identified"]
+
+
+def test_noisy_two_exponentials_have_error_bars_and_are_identified():
+    rng = np.random.default_rng(33)
+    t = np.arange(0, 3000, 8.0)
+    exact = 0.6 * np.exp(-t / 90.0) + 0.4 * np.exp(-t / 1100.0)
+    fits = [lorentzian.two_timescale_fit(t, exact + 0.01 * rng.normal(size=t.size))
+            for _ in range(100)]
+    for key, want in (("slow_weight", 0.4), ("tau_slow", 1100.0), ("tau_fast", 90.0)):
+        values = np.array([r[key] for r in fits])
+        errs = np.array([r[f"{key}_err"] for r in fits])
+        assert abs(values[0] - want) < 3 * errs[0], key
+        assert np.std(values) == pytest.approx(np.mean(errs), rel=0.25), key
+    assert all(r["slow_weight_identified"] for r in fits)
+    # A tiny slow part lost in the same noise: not identified.
+    faint = np.exp(-t / 90.0) * 0.995 + 0.005 * np.exp(-t / 300.0)
+    fit = lorentzian.two_timescale_fit(t, faint + 0.01 * rng.normal(size=t.size))
+    assert not fit["slow_weight_identified"]
+
+
+def test_the_scenes_slow_weight_identification_rule():
+    def fit(w, tf=100.0, ts=1000.0, identified=True):
+        return dict(tau_fast=tf, tau_slow=ts, slow_weight=w, slow_weight_identified=identified)
+
+    def row(fits):
+        from edmd.analysis.errors import mean_and_error
+
+        out = {}
+        for key in ("tau_fast", "tau_slow", "slow_weight"):
+            out[key], out[f"{key}_err"] = mean_and_error([r[key] for r in fits])
+        return out
+
+    rule = lorentzian.slow_weight_identified
+    good = [fit(w) for w in (0.3, 0.35, 0.4, 0.25)]
+    assert rule(row(good), good)
+    scattered = [fit(w) for w in (0.0, 0.6, 0.0, 0.0)]  # one run carries it: error = mean
+    assert not rule(row(scattered), scattered)
+    half = [fit(0.3, identified=False)] * 2 + good[:2]  # half of the runs' own fits
+    assert not rule(row(half), half) and rule(row(half + good[:1]), half + good[:1])
+    close = [fit(0.3, tf, 2 * tf) for tf in (10.0, 10.0, 10.0, 370.0)]  # times unresolved
+    assert not rule(row(close), close)
+    failed = good[:3] + [fit(float("nan"))]
+    assert not rule(row(failed), failed) and not rule({}, [])
+    # One run: no standard error (NaN), the fit's own errors decide.
+    one = dict(fit(0.3), tau_fast_err=5.0, tau_slow_err=50.0, slow_weight_err=0.05)
+    assert np.isnan(row([one])["slow_weight_err"]) and rule(row([one]), [one])
+    assert not rule(row([one]), [dict(one, slow_weight_err=0.4)])
+
+
+def test_the_single_disk_protocol_identifies_a_slow_component():
+    """v_x the sum of two AR(1) series, C(t) = 0.6 exp(-t / 40) + 0.4 exp(-t / 400): the
+    runs' mean two-exponential fit recovers w, tau_slow and tau_fast within their errors,
+    and the slow weight is identified by the runs and by the scene."""
+    from scipy.signal import lfilter
+
+    from edmd.analysis.lorentzian import single_disk_protocol
+
+    rng = np.random.default_rng(41)
+    dt, m, disks, runs, w, tf, ts = 8.0, 4096, 16, 4, 0.4, 40.0, 400.0
+
+    def ar(tau):
+        rho = np.exp(-dt / tau)
+        x = rng.normal(size=(m + 2000, disks, 2))
+        return lfilter([np.sqrt(1 - rho**2)], [1.0, -rho], x, axis=0)[2000:]
+
+    traces = [dict(n_col=np.arange(m) * dt, velocities=np.sqrt(1 - w) * ar(tf)
+                   + np.sqrt(w) * ar(ts), log_velocity_unit=np.zeros(m), n_disks=disks)
+              for _ in range(runs)]
+    energy = dict(n_col=np.arange(m) * dt, log_E=np.full((runs, m), np.log(disks)))
+    d = single_disk_protocol(traces, np.zeros(runs), energy, 0, 256)
+    for key, want in (("slow_weight", w), ("tau_slow", ts), ("tau_fast", tf)):
+        assert abs(d[key] - want) < 3 * d[f"{key}_err"], key
+    assert d["slow_weight_identified"] is True and d["slow_weight_identified_runs"] == runs

@@ -59,39 +59,41 @@ def fit_lorentzian(f, P, P_err=None, fmin=None, fmax=None) -> dict:
 
     Log space because a periodogram's relative error is the same at every frequency, so
     equal weights in log P are the right ones (given `P_err`, weights 1/(P_err/P)^2 and an
-    absolute error scale are used instead). Errors: sqrt of the diagonal of the fit
-    covariance (`least_squares.covariance`, parameters log A and log tau, propagated); a
-    taper correlates neighbouring frequencies, so treat it as somewhat low.
+    absolute error scale are used instead). The fit is scipy.optimize.curve_fit
+    (Levenberg-Marquardt, analytic Jacobian, no bounds) in the parameters log A and log tau.
+    Errors: sqrt of the diagonal of curve_fit's pcov (pinv(J^T J) scaled by the residual
+    variance |r|^2 / (n - 2), or unscaled given `P_err`), propagated to A and tau; a taper
+    correlates neighbouring frequencies, so treat it as somewhat low.
     A is the geometric-mean amplitude: low by ~1/(2K) for a mean of K periodograms;
     tau is unaffected. Returns dict: tau, tau_err, A, A_err, n_points, rms_log_residual.
     """
-    from edmd.analysis.least_squares import covariance, levenberg_marquardt
+    from scipy.optimize import curve_fit
+
     from edmd.analysis.spectra import fit_range
 
     f, P, keep = fit_range(f, P, fmin, fmax)
     fk, lp = f[keep], np.log(P[keep])
     if fk.size < 3:
         raise ValueError("need at least 3 positive frequencies to fit a Lorentzian")
-    weight = (np.ones(fk.size) if P_err is None
-              else P[keep] / np.asarray(P_err, dtype=float)[keep])
+    sigma = None if P_err is None else np.asarray(P_err, dtype=float)[keep] / P[keep]
 
-    def model(log_A, log_tau):
-        return log_A - np.log1p((2.0 * np.pi * fk * np.exp(log_tau)) ** 2)
+    def model(x, log_A, log_tau):
+        return log_A - np.log1p((2.0 * np.pi * x * np.exp(log_tau)) ** 2)
 
-    def jacobian(p):
-        x2 = (2.0 * np.pi * fk * np.exp(p[1])) ** 2
-        return weight[:, None] * np.stack([np.ones_like(fk), -2.0 * x2 / (1.0 + x2)], axis=1)
+    def jacobian(x, log_A, log_tau):
+        x2 = (2.0 * np.pi * x * np.exp(log_tau)) ** 2
+        return np.stack([np.ones_like(x), -2.0 * x2 / (1.0 + x2)], axis=1)
 
     # Start: plateau from the lowest frequencies, corner where P falls to half of it.
     A0 = np.exp(np.mean(lp[: max(3, fk.size // 50)]))
     below = np.nonzero(lp < np.log(A0 / 2.0))[0]
     f_half = fk[below[0]] if below.size else fk[-1]
     p0 = (np.log(A0), np.log(1.0 / (2.0 * np.pi * f_half)))
-    fit = levenberg_marquardt(lambda p: weight * (model(*p) - lp), jacobian, p0)
-    popt, pcov = fit.p, covariance(fit, absolute_sigma=P_err is not None)
+    popt, pcov = curve_fit(model, fk, lp, p0=p0, sigma=sigma, absolute_sigma=P_err is not None,
+                           jac=jacobian, xtol=1e-12, ftol=1e-14)
     A, tau = np.exp(popt)
     err = np.sqrt(np.diag(pcov))
-    resid = lp - model(*popt)
+    resid = lp - model(fk, *popt)
     return {
         "tau": float(tau),
         "tau_err": float(tau * err[1]),
@@ -168,6 +170,22 @@ def _autocorrelation_time(lags, c, dt: float = 1.0, c_min: float = _C_MIN) -> di
     }
 
 
+_ON_BOUND = 1e-6  # on a bound: w this close to 0 or 1, tau_slow / (2 tau_fast) - 1 or
+# last lag / tau_slow this small (`two_timescale_fit`)
+
+
+def _covariance(jac, cost2: float) -> np.ndarray:
+    """The parameters' covariance as scipy.optimize.curve_fit computes it from the Jacobian
+    at the minimum: pinv(J^T J) (singular values below round-off dropped), scaled by the
+    residual variance cost2 / (n - p) (cost2 = |r|^2). inf wherever J is rank-deficient (a
+    parameter the residual does not feel is not identified) or n <= p."""
+    _, s, vt = np.linalg.svd(jac, full_matrices=False)
+    n, m = jac.shape
+    if n <= m or not np.all(np.isfinite(s)) or s[-1] <= np.finfo(float).eps * max(n, m) * s[0]:
+        return np.full((m, m), np.inf)
+    return (vt.T / s**2) @ vt * (cost2 / (n - m))
+
+
 def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
     """Fit C(t) = (1 - w) exp(-t / tau_fast) + w exp(-t / tau_slow), tau_slow >= 2 tau_fast.
 
@@ -178,31 +196,51 @@ def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
     component of weight w (e.g. a disk carried by a long-lived collective flow) makes the
     spectrum a sum of two Lorentzians; `autocorrelation_time` then returns a time between the
     two. `lags` in time units, `acf` the series-averaged C (C(0) = 1); fit up to `max_lag`
-    (default: all lags). Returns dict: tau_fast, tau_slow, slow_weight, rms_residual
-    (NaNs if the fit fails).
+    (default: all lags).
 
-    Levenberg-Marquardt (`least_squares`) from tau_fast = half the 1/e time, tau_slow =
-    10 tau_fast, w = 0.3. The fit is local: a measured autocorrelation close to one
-    exponential has several nearby minima of similar cost, and which one is found depends
-    on the start (so w of such a series is uncertain beyond its error bar). One exponential
-    has two equal forms, w = 0 with tau_fast its time and w = 1 with tau_slow its time;
-    the second is reported as the first, and with w = 0 tau_slow as 2 tau_fast, the least
-    it may be.
+    scipy.optimize.least_squares (trust-region reflective, analytic Jacobian) in the
+    parameters log tau_fast, log(tau_slow / tau_fast - 2) and w, with the box 0 <= w <= 1,
+    from tau_fast = half the 1/e time, tau_slow = 10 tau_fast, w = 0.3. The fit is local: a
+    measured autocorrelation close to one exponential has several nearby minima of similar
+    cost, and which one is found depends on the start (so w of such a series is uncertain
+    beyond its error bar). One exponential has two equal forms, w = 0 with tau_fast its time
+    and w = 1 with tau_slow its time; the second is reported as the first, and with w = 0
+    tau_slow as 2 tau_fast, the least it may be.
+
+    Errors (`*_err`): from the covariance of the parameters as curve_fit computes it
+    (`_covariance`: pinv(J^T J) times |r|^2 / (n - p); C(t) values are correlated, so they
+    are low), propagated to the times; inf when the Jacobian is rank-deficient.
+    `on_bound`: the fit sits on a bound or at a limit of its parameters: w within 1e-6 of 0
+    or 1, tau_slow within a factor 1 + 1e-6 of 2 tau_fast, or tau_slow above 1e6 times the
+    last lag (the slow part a constant). There the errors are those of the free parameters
+    with the others held: w = 0 or 1, the one exponential refitted alone (tau_fast_err
+    only); tau_slow at 2 tau_fast or at infinity, the errors of tau_fast and w (and of
+    tau_slow = 2 tau_fast at the first). Weights below 1e-6 are reported as 0.
+
+    `slow_weight_identified` is True if and only if the fit succeeded, is not `on_bound`,
+    slow_weight_err < slow_weight (relative error below 1) and
+    tau_slow - tau_slow_err > tau_fast + tau_fast_err (the two times resolved within their
+    errors). Returns dict: tau_fast, tau_slow, slow_weight, rms_residual, tau_fast_err,
+    tau_slow_err, slow_weight_err, on_bound, slow_weight_identified (NaNs, False, False if
+    the fit fails).
     """
-    from edmd.analysis.least_squares import levenberg_marquardt
+    from scipy.optimize import least_squares
 
     t = np.asarray(lags, dtype=float)
     c = np.asarray(acf, dtype=float)
     if max_lag is not None:
         c, t = c[t <= max_lag], t[t <= max_lag]
     nan = float("nan")
-    failed = {"tau_fast": nan, "tau_slow": nan, "slow_weight": nan, "rms_residual": nan}
+    failed = {"tau_fast": nan, "tau_slow": nan, "slow_weight": nan, "rms_residual": nan,
+              "tau_fast_err": nan, "tau_slow_err": nan, "slow_weight_err": nan,
+              "on_bound": False, "slow_weight_identified": False}
     if t.size < 4 or not np.all(np.isfinite(c)):
         return failed
 
-    def model(x, log_t1, log_dt, w):
-        t1 = np.exp(log_t1)
-        return (1.0 - w) * np.exp(-x / t1) + w * np.exp(-x / (t1 * (2.0 + np.exp(log_dt))))
+    def model(p):
+        t1 = np.exp(p[0])
+        return ((1.0 - p[2]) * np.exp(-t / t1)
+                + p[2] * np.exp(-t / (t1 * (2.0 + np.exp(p[1])))))
 
     def jacobian(p):
         t1, stretch, w = np.exp(p[0]), np.exp(p[1]), p[2]
@@ -214,28 +252,64 @@ def two_timescale_fit(lags, acf, max_lag: float | None = None) -> dict:
 
     below = np.nonzero(c < np.exp(-1.0))[0]
     t_e = t[below[0]] if below.size else t[-1]
+    p0 = (np.log(0.5 * t_e + 1e-12), np.log(8.0), 0.3)
     with np.errstate(over="ignore", invalid="ignore", divide="ignore"):
         try:
-            fit = levenberg_marquardt(lambda p: model(t, *p) - c, jacobian,
-                                      (np.log(0.5 * t_e + 1e-12), np.log(8.0), 0.3),
-                                      lower=(-np.inf, -np.inf, 0.0), upper=(np.inf, np.inf, 1.0))
+            fit = least_squares(lambda p: model(p) - c, p0, jac=jacobian,
+                                bounds=([-np.inf, -np.inf, 0.0], [np.inf, np.inf, 1.0]),
+                                method="trf", x_scale="jac", xtol=1e-14, ftol=1e-14,
+                                gtol=1e-14, max_nfev=2000)
         except (RuntimeError, ValueError, np.linalg.LinAlgError):
             return failed
-    t1 = float(np.exp(fit.p[0]))
-    with np.errstate(over="ignore"):
-        t2 = float(t1 * (2.0 + np.exp(fit.p[1])))
-    weight = float(fit.p[2])
-    if weight >= 1.0:  # one exponential of time t2: its form with w = 0
-        t1, weight = t2, 0.0
-    if weight <= 0.0:  # no slow part: tau_slow is any time >= 2 tau_fast, the least is given
-        t2 = 2.0 * t1
-    if not (np.isfinite(t1) and np.isfinite(t2)):
-        return failed
+        if fit.status <= 0 or not np.all(np.isfinite(fit.x)):
+            return failed
+        cost2 = 2.0 * float(fit.cost)  # least_squares' cost is |r|^2 / 2
+        t1 = float(np.exp(fit.x[0]))
+        stretch = float(np.exp(fit.x[1]))
+        t2 = float(t1 * (2.0 + stretch))
+        weight = float(fit.x[2])
+        if not (np.isfinite(t1) and np.isfinite(t2) and np.isfinite(cost2)):
+            return failed
+        J = jacobian(fit.x)
+        g = stretch / (2.0 + stretch)  # d log tau_slow / d log(stretch)
+        at_zero, at_one = weight <= _ON_BOUND, weight >= 1.0 - _ON_BOUND
+        at_limit = stretch <= 2.0 * _ON_BOUND  # tau_slow = 2 tau_fast (1 + stretch / 2)
+        at_infinity = t[-1] <= _ON_BOUND * t2  # the slow part a constant over the lags
+        on_bound = bool(at_zero or at_one or at_limit or at_infinity)
+        if at_zero or at_one:  # one exponential: refitted alone, w and tau_slow held
+            try:
+                one = least_squares(lambda q: np.exp(-t / np.exp(q[0])) - c,
+                                    [np.log(t1 if at_zero else t2)], method="lm",
+                                    xtol=1e-15, ftol=1e-15, gtol=1e-15,
+                                    jac=lambda q: (np.exp(-t / np.exp(q[0])) * t
+                                                   / np.exp(q[0]))[:, None])
+            except (RuntimeError, ValueError, np.linalg.LinAlgError):
+                return failed
+            tau, cost2 = float(np.exp(one.x[0])), 2.0 * float(one.cost)
+            var = _covariance(one.jac, cost2)[0, 0]
+            t1, t2, weight = tau, 2.0 * tau, 0.0  # reported as w = 0, tau_slow the least
+            err_t1, err_t2, err_w = tau * np.sqrt(var), nan, nan
+        elif at_limit or at_infinity:  # tau_slow / tau_fast held: errors of tau_fast, w
+            cov = _covariance(J[:, [0, 2]], cost2)
+            err_t1 = t1 * np.sqrt(cov[0, 0])
+            err_t2 = t2 * np.sqrt(cov[0, 0]) if at_limit else nan
+            err_w = np.sqrt(cov[1, 1])
+        else:
+            cov = _covariance(J, cost2)
+            err_t1 = t1 * np.sqrt(cov[0, 0])
+            err_t2 = t2 * np.sqrt(max(cov[0, 0] + 2.0 * g * cov[0, 1] + g * g * cov[1, 1], 0.0))
+            err_w = np.sqrt(cov[2, 2])
+    identified = bool(not on_bound and err_w < weight and t2 - err_t2 > t1 + err_t1)
     return {
         "tau_fast": t1,
         "tau_slow": t2,
         "slow_weight": weight,
-        "rms_residual": float(np.sqrt(fit.cost / t.size)),
+        "rms_residual": float(np.sqrt(cost2 / t.size)),
+        "tau_fast_err": float(err_t1),
+        "tau_slow_err": float(err_t2),
+        "slow_weight_err": float(err_w),
+        "on_bound": on_bound,
+        "slow_weight_identified": identified,
     }
 
 
@@ -269,7 +343,12 @@ def single_disk_protocol(traces, eps, energy, transient: int, segment: int) -> d
     (analysis.spectra.fit_band) and the exponential fit of the autocorrelation; and, per run,
     a two-exponential fit of u_x's autocorrelation, the weight of its slow part telling how far
     the motion is from one Lorentzian. Returns the arrays of the scene's lorentzian.npz
-    (keys with suffix "" for u_x and "_raw") and the numbers of its table row.
+    (keys with suffix "" for u_x and "_raw") and the numbers of its table row: among them
+    tau_fast, tau_slow, slow_weight (mean over runs) with `*_err` (standard error over runs,
+    NaN for one run), and next to them `slow_weight_identified` (bool, the
+    rule of `slow_weight_identified`: every fit finite, more than half of the runs' own fits
+    identifying it, slow_weight_err < slow_weight, tau_slow - tau_slow_err > tau_fast +
+    tau_fast_err) and `slow_weight_identified_runs` (how many runs' own fits identify it).
     """
     from edmd.analysis.errors import mean_and_error
     from edmd.analysis.scaled import energy_normalised_velocities, scaled_velocities
@@ -308,4 +387,27 @@ def single_disk_protocol(traces, eps, energy, transient: int, segment: int) -> d
     row["fit_fmax"] = fit_band(f, dt)[1]
     for key in ("tau_fast", "tau_slow", "slow_weight"):
         row[key], row[f"{key}_err"] = mean_and_error([r[key] for r in two_per_run])
+    row["slow_weight_identified"] = slow_weight_identified(row, two_per_run)
+    row["slow_weight_identified_runs"] = sum(r["slow_weight_identified"] for r in two_per_run)
     return dict(arrays=arrays, **row)
+
+
+def slow_weight_identified(row: dict, fits: list) -> bool:
+    """Whether the scene's slow weight (the mean over runs of `two_timescale_fit`) is
+    identified: True if and only if
+      1. every run's fit succeeded (finite tau_fast, tau_slow, slow_weight),
+      2. more than half of the runs' own fits identify it (their `slow_weight_identified`:
+         off every bound, relative error below 1, the two times resolved),
+      3. slow_weight_err < slow_weight (relative error of the mean below 1), and
+      4. tau_slow - tau_slow_err > tau_fast + tau_fast_err (the two mean times resolved),
+    with the means and errors of `row` (errors: standard errors over the runs; for one run,
+    whose standard error is NaN, that fit's own covariance errors)."""
+    if not fits:
+        return False
+    finite = all(np.isfinite([r["tau_fast"], r["tau_slow"], r["slow_weight"]]).all()
+                 for r in fits)
+    identified = sum(bool(r["slow_weight_identified"]) for r in fits)
+    e = fits[0] if len(fits) == 1 else row  # where the errors come from
+    w, w_err = row["slow_weight"], e["slow_weight_err"]
+    resolved = row["tau_slow"] - e["tau_slow_err"] > row["tau_fast"] + e["tau_fast_err"]
+    return bool(finite and 2 * identified > len(fits) and w_err < w and resolved)
