@@ -69,7 +69,7 @@ def config_with(change):
     (lambda c: c["figures"]["billiard"].update(bounces=10**9), ["figures.billiard.bounces"]),
     (lambda c: c["scenes"]["paper_tight"].update(seeds=10**7), ["seeds", "1000000"]),
     (lambda c: [s.update(seeds=100000) for s in c["scenes"].values()],
-     ["seeds_per_job = 4: must be >= ", "00 seeds in batches of 4 make ", "00 simulate jobs",
+     [".seeds = 100000: must be smaller", "00 seeds are as many simulate jobs",
       "more than the 2000"]),
     (lambda c: c["sweeps"].update(x={"base": "paper_tight", "jobs": 10**6}),
      ["sweeps.x.jobs = 1000000", "[1, 1000]"]),

@@ -7,19 +7,19 @@ figure jobs write them to their logs, edmd.plots.figure_text), the manuscript's 
 and the captions of `snakemake --report`.
 """
 
-import csv
 import html
 import json
-import os
 import re
-import subprocess
-import sys
+import shutil
 from pathlib import Path
 
 import h5py
 import pytest
 
-from worktree import copy_working_tree
+from conftest import run_snakemake
+from edmd.pipeline.files import read_table
+
+pytestmark = pytest.mark.pipeline
 
 ROOT = Path(__file__).resolve().parents[1]
 EDIT = "scenes:\n  paper_tight: {tangential_restitution: 0.8, phi: 1.3}\n"
@@ -27,17 +27,16 @@ OLD_E = re.compile(r"\be ?= ?0\.5\b")
 OLD_PHI = re.compile(r"(phi\$? ?= ?|\\phi=)1\.1\b")
 
 
-def snakemake(work, *args, timeout=1200):
-    env = {**os.environ, "PYTHONPATH": str(work / "src")}
-    return subprocess.run([sys.executable, "-m", "snakemake", *args, "--cores", "2",
-                           "--configfile", "config/ci.yaml", "edit.yaml"], cwd=work, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+def snakemake(work, *args):
+    return run_snakemake(work, *args, "--cores", "2", configs=("config/ci.yaml", "edit.yaml"))
 
 
 @pytest.fixture(scope="module")
-def edited(tmp_path_factory):
-    """The CI pipeline (and the manuscript's numbers) with the tight paper scene edited."""
-    work = copy_working_tree(tmp_path_factory.mktemp("edited"))
+def edited(ci_results, tmp_path_factory):
+    """The finished CI pipeline (and the manuscript's numbers) with the tight paper scene
+    edited, rebuilt: Snakemake reruns what the edit touches."""
+    work = tmp_path_factory.mktemp("edited") / "work"
+    shutil.copytree(ci_results, work, symlinks=True)
     (work / "edit.yaml").write_text(EDIT)
     result = snakemake(work, "all", "results/paper/numbers.tex")
     assert result.returncode == 0, result.stderr[-3000:]
@@ -51,18 +50,15 @@ def old_values(text):
 
 
 def test_the_tight_control_runs_at_the_new_phi(edited):
-    batch = sorted((edited / "results/runs/elastic_tight").iterdir())[0]
-    with h5py.File(next(batch.glob("seed*.h5"))) as f:
+    with h5py.File(edited / "results/runs/elastic_tight/seed1.h5") as f:
         spec = json.loads(f.attrs["spec"])
     assert spec["phi"] == 1.3 and spec["tangential_restitution"] == 1.0
-    with h5py.File(next((sorted((edited / "results/runs/paper_tight").iterdir())[0])
-                        .glob("seed*.h5"))) as f:
+    with h5py.File(edited / "results/runs/paper_tight/seed1.h5") as f:
         assert json.loads(f.attrs["spec"])["tangential_restitution"] == 0.8
 
 
 def test_the_claims_of_the_tight_reading_name_the_new_values(edited):
-    with open(edited / "results/tables/claims.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = read_table(edited / "results/tables/claims.csv")
     tight = [r for r in rows if r["reading"] == "tight"]
     assert tight
     for row in tight:

@@ -6,7 +6,6 @@ CLI checks: the options not already covered by tests/test_cli.py.
 """
 
 import copy
-import hashlib
 import os
 import subprocess
 import sys
@@ -16,7 +15,6 @@ import pytest
 import yaml
 
 from edmd.pipeline.config import ConfigError, check_config
-from worktree import copy_working_tree
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMA = ROOT / "workflow/schemas/config.schema.yaml"
@@ -335,104 +333,6 @@ def test_with_test_cli_at_least_25_bad_options():
     assert len(BAD_OPTIONS) + 10 >= 25
 
 
-# ----------------------------------------------------------------------------- a real pipeline
-def fingerprint(folder):
-    """{path: (size, mtime_ns, sha1)} of every file under `folder`."""
-    out = {}
-    for path in sorted(Path(folder).rglob("*")):
-        if path.is_file():
-            st = path.stat()
-            out[str(path.relative_to(folder))] = (st.st_size, st.st_mtime_ns,
-                                                  hashlib.sha1(path.read_bytes()).hexdigest())
-    return out
-
-
-@pytest.fixture(scope="module")
-def pipeline(tmp_path_factory):
-    """The CI config run to completion in a copy of the working tree."""
-    work = copy_working_tree(tmp_path_factory.mktemp("pipeline"))
-    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", cwd=work,
-                       timeout=1200)
-    assert result.returncode == 0, result.stderr[-3000:]
-    return work
-
-
-def test_a_failing_late_rule_leaves_earlier_results_intact(pipeline):
-    work = pipeline
-    before = fingerprint(work / "results")
-    script = work / "workflow/scripts/claims.py"
-    original = script.read_text()
-    try:
-        # The claims step (the last rule) breaks; the code trigger reruns only it.
-        script.write_text("raise RuntimeError('claims broken on purpose')\n" + original)
-        result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", cwd=work)
-        assert result.returncode != 0
-        assert "claims" in result.stderr
-        after = fingerprint(work / "results")
-        # The failing job's outputs: the tables and its own usage record.
-        claims = {"tables/claims.csv", "tables/claims.md", "benchmarks/claims/all.tsv"}
-        for path, print_ in before.items():
-            if path in claims or path.startswith("logs/"):
-                continue
-            assert after.get(path) == print_, f"{path} was changed or deleted"
-        assert not claims & set(after), "the failing job's outputs should be removed"
-    finally:
-        script.write_text(original)
-    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", cwd=work)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert fingerprint(work / "results")["tables/claims.csv"][2] == before["tables/claims.csv"][2]
-
-
-def test_a_damaged_run_file_is_named_and_resimulated(pipeline):
-    work = pipeline
-    claims = (work / "results/tables/claims.csv").read_bytes()
-    batch = sorted((work / "results/runs/paper_tight").iterdir())[0]
-    victim = sorted(batch.glob("seed*.h5"))[1]
-    victim.write_bytes(victim.read_bytes()[:2000])  # truncated
-    others = {p: fingerprint(p) for p in (work / "results/runs").glob("*/*") if p != batch}
-
-    result = snakemake("--cores", "1", "--configfile", "config/ci.yaml", "--forcerun",
-                       "dissipation", cwd=work)
-    assert result.returncode != 0
-    rel = victim.relative_to(work)
-    lines = [line for line in result.stderr.splitlines() if line.startswith("edmd: damaged")]
-    assert lines and str(rel) in lines[0] and "truncated or corrupt" in lines[0], result.stderr
-    assert "run snakemake again" in lines[0]
-    assert not batch.exists(), "the damaged batch should be removed for re-simulation"
-    for folder, print_ in others.items():
-        assert fingerprint(folder) == print_, f"{folder} was touched"
-
-    # The same command again: the batch is simulated anew, then everything downstream.
-    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", "--forcerun",
-                       "dissipation", cwd=work)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert victim.exists()
-    assert (work / "results/tables/claims.csv").read_bytes() == claims
-
-
-def test_a_damaged_analysis_array_is_named_removed_and_regenerated(pipeline):
-    """Plausible bytes over the middle of an intermediate array (was: used, claims changed
-    with exit code 0; a zero-filled one: a pickle traceback on every rerun)."""
-    work = pipeline
-    claims = (work / "results/tables/claims.csv").read_bytes()
-    victim = work / "results/analysis/paper_tight/energy.npz"
-    data = bytearray(victim.read_bytes())
-    data[len(data) // 2:len(data) // 2 + 512] = bytes(range(256)) * 2
-    victim.write_bytes(bytes(data))
-    result = snakemake("--cores", "1", "--configfile", "config/ci.yaml", "--forcerun",
-                       "energy_spectrum", cwd=work)
-    assert result.returncode != 0
-    rel = victim.relative_to(work)
-    lines = [line for line in result.stderr.splitlines() if line.startswith("edmd: damaged")]
-    assert lines and f"{rel}: " in lines[0] and f"--forcerun {rel}" in lines[0], (
-        result.stderr[-3000:])
-    assert "Traceback" not in lines[0] and not victim.exists()
-    result = snakemake("--cores", "2", "--configfile", "config/ci.yaml", "--forcerun",
-                       str(rel), cwd=work)
-    assert result.returncode == 0, result.stderr[-3000:]
-    assert (work / "results/tables/claims.csv").read_bytes() == claims
-
-
 def test_progress_writes_periodic_lines_when_not_on_a_terminal():
     import io
 
@@ -446,12 +346,3 @@ def test_progress_writes_periodic_lines_when_not_on_a_terminal():
     assert len(lines) == 3 and "\r" not in stream.getvalue()
     assert lines[0].startswith("seed 3: 250/1000 collisions (25%)")
     assert "/s" in lines[0] and "s left" in lines[0]
-
-
-def test_the_simulate_rule_reports_progress_into_its_log(pipeline):
-    script = (ROOT / "workflow/scripts/simulate.py").read_text()
-    assert "Progress(" in script and "log" in script
-    logs = list((pipeline / "results/logs/simulate").rglob("*.log"))
-    assert logs
-    text = "\n".join(p.read_text() for p in logs)
-    assert "collisions in" in text  # one line per finished seed

@@ -41,79 +41,36 @@ def test_every_figure_and_the_claims_table_are_reachable_from_rule_all(dry_run):
     assert {"results/tables/claims.csv", "results/tables/claims.md"} <= outputs
 
 
-def test_seeds_per_job_fans_simulations_out(tmp_path):
-    # seeds_per_job: 1 and batches_per_job: 1 give one simulate job per seed (the cluster
-    # layout).
+def planned(dry_run_text):
+    """{rule: job count} of a dry run's job stats."""
+    table = dry_run_text.split("Job stats:")[1].split("total")[0]
+    return {m.group(1): int(m.group(2)) for m in re.finditer(r"^(\w+)\s+(\d+)$", table, re.M)}
+
+
+def test_one_simulate_job_per_seed_and_one_analysis_job_per_scene(dry_run):
+    """The rule graph follows the science: a job per seed of every scene, a job per scene of
+    each analysis stage that serves it, a job per figure."""
+    from edmd.pipeline.scenes import expand_scenes
+
     config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
-    config["seeds_per_job"] = 1
-    config["batches_per_job"] = 1
-    path = tmp_path / "fanout.yaml"
-    path.write_text(yaml.safe_dump(config))
-    result = snakemake("-n", "--forceall", "--configfile", str(path))
-    assert result.returncode == 0, result.stderr
-    jobs = re.search(r"^simulate\s+(\d+)$", result.stdout, re.M)
-    seeds = sum(scene["seeds"] for scene in checked("ci")["scenes"].values())
-    assert jobs and int(jobs.group(1)) == seeds
+    scenes = expand_scenes(config["scenes"], config["readings"], config.get("scene_defaults"))
+    jobs = planned(dry_run)
+    assert jobs["simulate"] == sum(s["seeds"] for s in scenes.values())
+    with_energy = [s for s in scenes.values() if "energy" in s["observables"]]
+    assert jobs["dissipation"] == len(with_energy)
+    assert jobs["table"] == 5 and jobs["claims"] == 1
+    assert all(jobs[name] == 1 for name in FIGURES)
+    wildcards = re.findall(r"wildcards: scene=(\w+), seed=(\d+)", dry_run)
+    assert len(set(wildcards)) == jobs["simulate"]
 
 
-def test_batches_per_job_runs_several_batches_in_one_job(tmp_path):
-    # The local layout: every scene's batches (4 seeds each in config/ci.yaml) in jobs of
-    # batches_per_job batches, across scenes.
-    config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
-    config["batches_per_job"] = 5
-    path = tmp_path / "bundled.yaml"
-    path.write_text(yaml.safe_dump(config))
-    result = snakemake("-n", "--forceall", "--configfile", str(path))
-    assert result.returncode == 0, result.stderr
-    jobs = dict(re.findall(r"^(simulate_\d+)\s+(\d+)$", result.stdout, re.M))
-    batches = len(checked("ci")["scenes"])  # one batch per scene: seeds = seeds_per_job
-    assert len(jobs) == -(-batches // 5) and set(jobs.values()) == {"1"}
-
-
-def _figure_jobs(dry_run_text):
-    """{figure job: (its figures, its inputs)} from a dry run's job listing."""
-    jobs, rule = {}, None
-    for line in dry_run_text.splitlines():
-        m = re.match(r"^(?:local)?rule (\w+):", line)
-        if m:
-            rule = m.group(1)
-            continue
-        key, _, value = line.strip().partition(": ")
-        if rule and (rule.startswith("figures_") or rule.startswith("fig")) and key in (
-                "input", "output"):
-            entry = jobs.setdefault(rule, [set(), set()])
-            paths = {p.strip() for p in value.split(",")}
-            if key == "output":
-                entry[0].update(Path(p).stem for p in paths if p.startswith("results/figures/"))
-            else:
-                entry[1].update(p for p in paths if p.startswith("results/"))
-    return jobs
-
-
-@pytest.mark.parametrize("n, rotating", [(1, True), (2, True), (3, True), (5, True),
-                                         (8, True), (3, False), (8, False)])
-def test_figure_jobs_draw_every_figure_once(tmp_path, n, rotating):
-    # figure_jobs n: n jobs, each figure in exactly one (without rotating scenes, eight
-    # figures: 8 is one job per figure); from two on, fig1 and fig7 (which read no
-    # analysis) are a job of their own that can run beside the analyses.
-    config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
-    config["figure_jobs"] = n
-    if not rotating:  # an empty list: config/config.yaml, merged beneath, names scenes
-        for reading in config["readings"].values():
-            reading["rotating"] = []
-    path = tmp_path / "figures.yaml"
-    path.write_text(yaml.safe_dump(config))
-    result = snakemake("-n", "--forceall", "--configfile", str(path))
-    assert result.returncode == 0, result.stderr
-    jobs = _figure_jobs(result.stdout)
-    drawn = [name for figures, _ in jobs.values() for name in figures]
-    expected = FIGURES if rotating else [f for f in FIGURES if f != "figS2_rotation"]
-    assert len(jobs) == n and sorted(drawn) == sorted(expected)
-    assert all(figures for figures, _ in jobs.values())
-    if 2 <= n < len(expected):
-        alone = [(figures, inputs) for figures, inputs in jobs.values()
-                 if "fig1_box" in figures]
-        assert alone == [({"fig1_box", "fig7_billiard"}, set())]
+def test_the_rule_graph_names_the_stages():
+    result = snakemake("--rulegraph", "--configfile", "config/ci.yaml")
+    assert result.returncode == 0, result.stderr[-2000:]
+    rules = set(re.findall(r'label = "(\w+)"', result.stdout))
+    assert {"simulate", "dissipation", "energy_spectrum", "velocity_pdf",
+            "displacement_field", "single_disk_spectrum", "table", "claims", *FIGURES} <= rules
+    assert not [r for r in rules if re.search(r"_\d+$", r)], rules
 
 
 def test_a_bad_config_is_rejected_with_the_key_named(tmp_path):

@@ -1,5 +1,5 @@
 # Snakemake profile for a SLURM cluster (snakemake-executor-plugin-slurm):
-#   snakemake --profile profiles/slurm                      # paper config, one job per seed
+#   snakemake --profile profiles/slurm                      # paper config
 #   snakemake --profile profiles/slurm --configfile config/ci.yaml
 # Adapt it to your cluster (partition, account, limits): docs/cluster.md.
 executor: slurm
@@ -25,15 +25,13 @@ slurm-no-account: true
 # squeue works without SLURM accounting (sacct needs slurmdbd).
 slurm-status-command: squeue
 slurm-init-seconds-before-status-checks: 5
-# One simulate job per seed (a batch of one seed per job): an ensemble fans out over the
-# cluster. A larger seeds_per_job batches seeds into one job (fewer, longer jobs); the
-# results do not depend on it.
-config:
-  - seeds_per_job=1
-  - batches_per_job=1
-  # One core per job: the cluster runs jobs side by side (forked workers share a job's
-  # start-up, which a one-seed job does not have; docs/cluster.md).
-  - threads_per_job=1
+# Seeds per submitted job: every simulate job (one seed) joins the group "seeds", and that
+# many of them go into one SLURM job, run one after another (--group-components). 1 fans an
+# ensemble out one job per seed; the results do not depend on it.
+groups:
+  - simulate=seeds
+group-components:
+  - seeds=1
 # Interrupted runs leave incomplete outputs: rerun them instead of stopping.
 rerun-incomplete: true
 printshellcmds: true

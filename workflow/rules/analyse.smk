@@ -4,11 +4,6 @@
 # its row of the stage's table, which rule `table` gathers over the scenes.
 
 
-def stage_params(stage, **settings):
-    """What a stage receives: the scene's description and its settings from `analysis:`."""
-    return dict(info=lambda wildcards: scene_info(wildcards.scene), **settings)
-
-
 rule dissipation:
     input:
         runs=lambda wildcards: run_files(wildcards.scene),
@@ -27,7 +22,7 @@ rule dissipation:
         runtime=30,
         mem_mb=4000,
     params:
-        **stage_params("dissipation", windows=ANALYSIS["dissipation"]["windows"]),
+        **stage_params(windows=ANALYSIS["dissipation"]["windows"]),
     script:
         "../scripts/stage.py"
 
@@ -49,7 +44,7 @@ rule energy_spectrum:
         runtime=30,
         mem_mb=4000,
     params:
-        **stage_params("energy_spectrum", **ANALYSIS["spectrum"]),
+        **stage_params(**ANALYSIS["spectrum"]),
     script:
         "../scripts/stage.py"
 
@@ -72,7 +67,7 @@ rule velocity_pdf:
         runtime=30,
         mem_mb=4000,
     params:
-        **stage_params("velocity_pdf", **ANALYSIS["pdf"]),
+        **stage_params(**ANALYSIS["pdf"]),
     script:
         "../scripts/stage.py"
 
@@ -94,7 +89,7 @@ rule displacement_field:
         runtime=30,
         mem_mb=4000,
     params:
-        **stage_params("displacement_field", **ANALYSIS["displacement"]),
+        **stage_params(**ANALYSIS["displacement"]),
     script:
         "../scripts/stage.py"
 
@@ -117,7 +112,7 @@ rule single_disk_spectrum:
         runtime=30,
         mem_mb=4000,
     params:
-        **stage_params("single_disk_spectrum", **ANALYSIS["lorentzian"]),
+        **stage_params(**ANALYSIS["lorentzian"]),
     script:
         "../scripts/stage.py"
 

@@ -181,7 +181,10 @@ rule bench_stress:
 # {TSV: (rule, job)}.
 RULE_TIME_FILES = (
     {
-        benchmark_tsv("simulate", f"{scene}/seed{seed}"): ("simulate", f"{scene}/seed{seed}")
+        benchmark_tsv("simulate", f"{scene}/seed{seed}"): (
+            "simulate",
+            f"{scene}/seed{seed}",
+        )
         for scene in SCENES
         for seed in scene_seeds(scene)
     }

@@ -189,6 +189,11 @@ def scene_info(scene):
     return scene_keys.scene_info(scene, scene_config(scene))
 
 
+def stage_params(**settings):
+    """What a stage receives: the scene's description and its settings from `analysis:`."""
+    return dict(info=lambda wildcards: scene_info(wildcards.scene), **settings)
+
+
 def scene_infos(scenes):
     return {scene: scene_info(scene) for scene in scenes}
 
@@ -225,3 +230,21 @@ def report_figure(name, caption):
     rst = f"../report/{caption}.rst"
     pdf, png = figure_files(name)
     return [pdf, report(png, rst, category="Figures", labels={"figure": name})]
+
+
+# The figures of the default target (Fig. S2 only with rotating scenes).
+FIGURE_NAMES = [
+    "fig1_box",
+    "fig2_energy",
+    "fig3_scaled_energy",
+    "fig4_spectrum",
+    "fig5_pdf",
+    "fig6_displacement",
+    "fig7_billiard",
+    "figS1_lorentzian",
+    *(["figS2_rotation"] if ROTATING_PAPER_SCENES else []),
+]
+
+
+def all_figures():
+    return [f for name in FIGURE_NAMES for f in figure_files(name)]

@@ -138,21 +138,3 @@ use rule fig1_box as figS2_rotation with:
         energy_scenes=scene_infos(FIGS2_ENERGY_SCENES),
         snapshot_scenes=scene_infos(FIGS2_SNAPSHOT_SCENES),
         readings=readings_params(),
-
-
-# The figures of the default target (Fig. S2 only with rotating scenes).
-FIGURE_NAMES = [
-    "fig1_box",
-    "fig2_energy",
-    "fig3_scaled_energy",
-    "fig4_spectrum",
-    "fig5_pdf",
-    "fig6_displacement",
-    "fig7_billiard",
-    "figS1_lorentzian",
-    *(["figS2_rotation"] if ROTATING_PAPER_SCENES else []),
-]
-
-
-def all_figures():
-    return [f for name in FIGURE_NAMES for f in figure_files(name)]

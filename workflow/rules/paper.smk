@@ -5,8 +5,8 @@
 
 rule paper_numbers:
     input:
-        claims=f"{TABLES}/claims.csv",
         **{table: stage_table(table) for table in STAGE_TABLES},
+        claims=f"{TABLES}/claims.csv",
         code=code_of("paper_numbers.py"),
     output:
         numbers=f"{PAPER}/numbers.tex",

@@ -21,7 +21,8 @@ rule simulate:
         # Minutes: 10 plus the run at a pessimistic 2e6 collisions per minute (measured
         # about 1.5e7 for N = 256); scale it per cluster with --set-resources
         # (docs/cluster.md).
-        runtime=lambda wildcards: 10 + run_spec(wildcards.scene)["collisions"] // 2_000_000,
+        runtime=lambda wildcards: 10
+        + run_spec(wildcards.scene)["collisions"] // 2_000_000,
         mem_mb=1000,
     params:
         spec=lambda wildcards: run_spec(wildcards.scene),

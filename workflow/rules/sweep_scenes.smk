@@ -2,7 +2,12 @@
 # are in workflow/rules/sweeps.smk. Expanded (and checked) when the workflow is read, so a
 # bad axis value stops snakemake before any job.
 
-from edmd.pipeline.sweep_plan import expand_sweeps, is_elastic, job_batches, scaled_analysis
+from edmd.pipeline.sweep_plan import (
+    expand_sweeps,
+    is_elastic,
+    job_batches,
+    scaled_analysis,
+)
 
 try:
     SWEEP_PLAN = expand_sweeps(
@@ -18,6 +23,8 @@ SWEEP_SCENES.update(SWEEP_PLAN.scenes)
 # The sweep wildcard matches only the sweeps' names (never e.g. results/tables/sweep_x.csv
 # of something else).
 SWEEP_NAMES = "|".join(SWEEP_PLAN.points) or "(?!)"
+
+
 def sweep_cost(scene):
     """Collisions simulated for a scene, plus its observation again for the analysis."""
     s = scene_config(scene)

@@ -63,7 +63,8 @@ rule sweep_table:
         reused=lambda wildcards: SWEEP_PLAN.scene_names(wildcards.sweep, reused=True),
         # The run files of its points that are paper scenes and record snapshots.
         runs=lambda wildcards: {
-            scene: run_files(scene) for scene in sweep_reused_snapshots(wildcards.sweep)
+            scene: run_files(scene)
+            for scene in sweep_reused_snapshots(wildcards.sweep)
         },
         thresholds=config["claims"],
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][

@@ -7,10 +7,11 @@ the tables and writes.
 
 from edmd.pipeline.claims import build_rows, markdown
 from edmd.pipeline.files import read_table, rows_by, write_csv
+from script_common import refusing_damaged_inputs
 
 TABLES = ("dissipation", "spectra", "pdf", "displacement", "lorentzian")
 
-with open(snakemake.log[0], "w") as log:
+with open(snakemake.log[0], "w") as log, refusing_damaged_inputs():
     tables = {k: rows_by(read_table(snakemake.input[k])) for k in TABLES}
     rows = build_rows(snakemake.params.readings, tables, snakemake.params.thresholds)
     write_csv(snakemake.output.csv, rows)

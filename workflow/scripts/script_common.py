@@ -1,6 +1,21 @@
 """Small helpers of the workflow scripts (Snakemake puts this folder on sys.path)."""
 
 import sys
+from contextlib import contextmanager
+
+
+@contextmanager
+def refusing_damaged_inputs():
+    """A damaged, missing or misplaced input ends the job with one line that names the file
+    and the remedy (edmd.sim.runfile.RunFileError, edmd.pipeline.files.DamagedFileError),
+    not a traceback. Nothing is deleted: the remedy says what to delete."""
+    from edmd.pipeline.files import DamagedFileError
+    from edmd.sim.runfile import RunFileError
+
+    try:
+        yield
+    except (RunFileError, DamagedFileError) as err:
+        sys.exit(f"edmd: {err}")
 
 
 def redirect_output(snakemake):

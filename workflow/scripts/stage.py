@@ -5,8 +5,9 @@ the same names, its report in the rule's log."""
 from contextlib import redirect_stdout
 
 from edmd.pipeline import stages
+from script_common import refusing_damaged_inputs
 
-with open(snakemake.log[0], "w") as log, redirect_stdout(log):
+with open(snakemake.log[0], "w") as log, redirect_stdout(log), refusing_damaged_inputs():
     inputs = {k: v for k, v in snakemake.input.items() if k != "code"}
     results = stages.STAGES[snakemake.rule](inputs, dict(snakemake.params.items()))
     stages.write(results, dict(snakemake.output.items()))

@@ -151,6 +151,16 @@ def verdict_lorentzian(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weigh
 
 
 # ----------------------------------------------------------------------------- the table
+def _identified(row, before="; ", after="") -> str:
+    """What the measured text says of a slow weight the runs' fits do not pin down
+    (analysis.lorentzian: `slow_weight_identified`)."""
+    if row.get("slow_weight_identified") is False:
+        runs = row.get("slow_weight_identified_runs")
+        share = f" ({runs:.0f} of {row['seeds']:.0f} runs)" if _ok(runs) else ""
+        return f"{before}poorly identified{share}{after}"
+    return ""
+
+
 def fmt(value, error=None, digits=3) -> str:
     if not isinstance(value, float) or not math.isfinite(value):
         return str(value)
@@ -270,8 +280,9 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
             f"{fmt(lc['tau'], lc['tau_err'])} collisions (raw v~_x: {lp['tau_raw']:.3g} / "
             f"{lc['tau_raw']:.3g}); autocorrelation tau {lp['tau_acf']:.3g} / "
             f"{lc['tau_acf']:.3g}; slow component of C(t): weight "
-            f"{fmt(lp['slow_weight'], lp['slow_weight_err'], 2)} (tau {lp['tau_slow']:.3g}) vs "
-            f"{fmt(lc['slow_weight'], lc['slow_weight_err'], 2)}",
+            f"{fmt(lp['slow_weight'], lp['slow_weight_err'], 2)} (tau {lp['tau_slow']:.3g}"
+            f"{_identified(lp)}) vs {fmt(lc['slow_weight'], lc['slow_weight_err'], 2)}"
+            f"{_identified(lc, ' (', ')')}",
             lp["tau"] - lc["tau"], combined(lp["tau_err"], lc["tau_err"]),
             f"one time scale (slow weight <= {t['slow_weight_max']:g}) and tau equal within "
             f"{t['tau_tolerance']:.0%} or {sig:g} sigma",

@@ -20,7 +20,7 @@ import json
 from pathlib import Path
 
 PACKAGE = "edmd"
-PACKAGE_DIR = Path(__file__).resolve().parent
+PACKAGE_DIR = Path(__file__).resolve().parents[1]  # src/edmd
 DATA_SUFFIXES = (".mplstyle", ".json", ".yaml", ".csv", ".txt")
 
 
@@ -97,10 +97,10 @@ def _imports(tree: ast.Module, this: str | None, is_package: bool):
     return names, lazy
 
 
-@functools.lru_cache(maxsize=None)
 @functools.lru_cache(maxsize=None)  # the Snakefile asks for the same modules once per rule
-def _file_imports(path: Path, this: str | None, is_package: bool):
-    """_imports of every source of `path`."""
+def _file_imports(path: Path, this: str | None, is_package: bool, stamp: tuple):
+    """_imports of every source of `path`, once per version of the file (`stamp`: its
+    mtime and size)."""
     names, lazy = set(), {}
     for source in _sources(path):
         found_names, functions = _imports(ast.parse(source), this, is_package)
@@ -128,7 +128,9 @@ def package_files_of(*scripts, package_dir: Path = PACKAGE_DIR) -> list[Path]:
             seen.add(item)
             this = _module_name(item, package_dir)
             is_package = item.name == "__init__.py"
-            names, functions = _file_imports(item, this, is_package)
+            stat = item.stat()
+            names, functions = _file_imports(item, this, is_package,
+                                             (stat.st_mtime_ns, stat.st_size))
             names = set(names)
             if is_package and this:
                 lazy[this] = functions

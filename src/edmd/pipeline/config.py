@@ -330,9 +330,9 @@ def _check_jobs(config: dict):
     if sum(seeds.values()) > MAX_SIMULATE_JOBS:
         most = max(seeds, key=seeds.get)
         _fail(f"scenes.{most}.seeds", seeds[most],
-              f"fewer seeds: the scenes' {sum(seeds.values())} seeds are as many simulate "
-              f"jobs (one per seed), more than the {MAX_SIMULATE_JOBS} Snakemake plans in "
-              "seconds (about 3 ms each)")
+              f"smaller: the scenes' {sum(seeds.values())} seeds are as many simulate jobs "
+              f"(one per seed), more than the {MAX_SIMULATE_JOBS} Snakemake plans in seconds "
+              "(about 3 ms each)")
 
 
 def check_scene(name: str, scene: dict, schema, analysis: dict):

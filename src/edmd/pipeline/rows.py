@@ -25,7 +25,7 @@ DISPLACEMENT = ("vortex_number", "vortex_number_err", "vortex_null_mean", "vorte
 LORENTZIAN = ("tau", "tau_err", "rms_log_residual", "tau_acf", "tau_acf_err", "tau_raw",
               "tau_err_raw", "rms_log_residual_raw", "tau_acf_raw", "tau_acf_err_raw",
               "tau_fast", "tau_fast_err", "tau_slow", "tau_slow_err", "slow_weight",
-              "slow_weight_err")
+              "slow_weight_err", "slow_weight_identified", "slow_weight_identified_runs")
 
 
 def _scene(info: dict, *keys) -> dict:

@@ -156,6 +156,7 @@ def single_disk_spectrum(inputs, params) -> dict:
     spectrum = dict(scene=info["scene"], fit_fmax=d["fit_fmax"], dt=d["dt"],
                     series=d["series"], rms_log_residual=d["rms_log_residual"],
                     slow_weight=d["slow_weight"], slow_weight_err=d["slow_weight_err"],
+                    slow_weight_identified=d["slow_weight_identified"],
                     tau_slow=d["tau_slow"], **d["arrays"])
     return dict(spectrum=spectrum, row=[table_rows.lorentzian_row(info, d)])
 
