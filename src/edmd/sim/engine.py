@@ -13,6 +13,7 @@ import time
 import numpy as np
 
 from edmd.sim import kernels as K
+from edmd.sim.geometry import cell_grid
 from edmd.sim.spec import RunSpec, SpecError
 
 
@@ -42,15 +43,13 @@ class Simulation:
         self.n = n
         self.width, self.height = float(width), float(height)
         periodic = spec.boundary == "periodic"
-        # Cells at least one diameter (with a hair of slack against round-off at contact).
-        ncx = max(1, int(width / (2.0 * (1 + 1e-9))))
-        ncy = max(1, int(height / (2.0 * (1 + 1e-9))))
+        ncx, ncy, cw, ch = cell_grid(width, height)
         if periodic and (ncx < 3 or ncy < 3):
             raise SpecError("boundary = 'periodic' needs a box at least 6 disk radii wide "
                             f"and high (got {width:.4g} x {height:.4g})")
-        self.box = np.array([width, height, width / ncx, height / ncy,
-                             spec.tangential_restitution, spec.normal_restitution,
-                             spec.tc_duration, spec.moment_of_inertia, spec.roughness_used])
+        rule = K.Rule(spec.tangential_restitution, spec.normal_restitution, spec.tc_duration,
+                      spec.moment_of_inertia, spec.roughness_used)
+        self.box = np.array([width, height, cw, ch, *rule])  # slots: kernels.py
         if queue not in K.QUEUES:
             raise ValueError(f"queue = {queue!r}: must be one of {', '.join(K.QUEUES)}")
         self.queue = queue  # event-queue design (kernels.py); both give identical runs
@@ -65,7 +64,7 @@ class Simulation:
         # Time of each disk's last disk-disk collision (TC model only); -inf: never.
         self.last_collision = np.full(n, -np.inf)
         self.image = np.zeros((n, 2), np.int64)
-        cap = K.cell_capacity(width / ncx, height / ncy)
+        cap = K.cell_capacity(cw, ch)
         self.cells = zeros_aligned((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
         self.near = np.zeros(K.NEAR_SIZE, np.uint32)  # scratch: a prediction's candidates
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)

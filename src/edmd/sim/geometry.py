@@ -30,6 +30,15 @@ def box_size(spec: RunSpec) -> tuple[float, float]:
     return width, 2 * SQRT3 * (spec.ly - 1) * spec.phi
 
 
+def cell_grid(width: float, height: float) -> tuple[int, int, float, float]:
+    """(columns, rows, cell width, cell height) of the cell grid over a box: the engine's
+    and the placement's. Cells at least one diameter wide, with a hair of slack against
+    round-off at contact, so a disk's possible partners are in the 3x3 block of its cell."""
+    ncx = max(1, int(width / (2.0 * (1 + 1e-9))))
+    ncy = max(1, int(height / (2.0 * (1 + 1e-9))))
+    return ncx, ncy, width / ncx, height / ncy
+
+
 def lattice_positions(lx: int, ly: int, phi: float, geometry: str, height: float) -> np.ndarray:
     """Triangular lattice stretched by phi: disk i of row j at x = phi (1 + 2i + s_j)."""
     i = np.arange(lx)
@@ -58,13 +67,14 @@ def random_positions(n: int, width: float, height: float, rng, walls: bool,
 
     lo = 1.0 if walls else 0.0
     positions = np.zeros((n, 2))
-    head, nxt = placement_grid(n, width, height)
+    grid = cell_grid(width, height)
+    head, nxt = placement_grid(n, grid)
     supply = n * max_attempts // 4 + 1024
     placed = drawn = 0
     while placed < n and drawn < supply:
         uniforms = rng.random((min(block, supply - drawn), 2))
-        placed = random_sequential_addition(positions, width, height, lo, walls, uniforms,
-                                            head, nxt, placed)
+        placed = random_sequential_addition(positions, width, height, grid, lo, walls,
+                                            uniforms, head, nxt, placed)
         drawn += len(uniforms)
     rng.bit_generator.advance(2 * (supply - drawn))
     if placed < n:
@@ -100,7 +110,8 @@ def check_no_overlap(positions: np.ndarray, width: float, height: float, periodi
     """Raise a SpecError naming the first overlapping pair (or a disk outside the box)."""
     from edmd.sim.placement import first_overlap
 
-    i, j = first_overlap(positions, width, height, periodic, 2.0 * (1.0 - tolerance))
+    i, j = first_overlap(positions, width, height, cell_grid(width, height), periodic,
+                         2.0 * (1.0 - tolerance))
     if i >= 0 and j >= 0:
         d = np.hypot(*(positions[i] - positions[j]))
         raise SpecError(f"initial state: disks {i} and {j} overlap (distance {d:.6g} < 2)")

@@ -142,11 +142,13 @@ T_LAST_J = 7
 T_STALE = 8  # popped predictions whose partner had changed course (re-predicted)
 TALLY_SIZE = 9
 
-# Slots of the int64 "grid" array: ncx, ncy, periodic, count_walls, queue design.
-# Slots of the float64 "box" array: width, height, cell width, cell height, e, r, tc,
-# kappa (moment of inertia I / (m a^2); 0: disks do not rotate), beta (roughness).
-B_KAPPA = 7
-B_BETA = 8
+# Slots of the int64 "grid" array: ncx, ncy, periodic (read by geometry_of), count_walls,
+# queue design. Slots of the float64 "box" array: width, height, cell width, cell height
+# (geometry_of), then the fields of Rule in its order (rule_of). The kernels read them
+# through these two functions and the names below only.
+G_COUNT_WALLS = 3
+G_QUEUE = 4
+B_RULE = 4
 
 # The kernels' arguments: a few named tuples of arrays. numba passes a tuple's members as
 # separate arguments, so a field costs what a positional array did (same speed, measured:
@@ -170,6 +172,11 @@ Record = namedtuple("Record", ["obs", "log_e", "snap_pos", "snap_vel", "snap_uni
 # The box and its grid as scalars for predict, which the caller keeps in registers (loads
 # from the box/grid arrays could not be hoisted past the stores into the state arrays).
 Geometry = namedtuple("Geometry", ["width", "height", "cw", "ch", "ncx", "ncy", "periodic"])
+# The collision rule's parameters (RunSpec's names; docs/model.md: e, r, tc, kappa, beta),
+# in their box slots' order: tangential and normal restitution, the TC model's duration
+# (0: off), the moment of inertia I / (m a^2) (0: disks do not rotate) and the roughness.
+Rule = namedtuple("Rule", ["tangential_restitution", "normal_restitution", "tc_duration",
+                           "moment_of_inertia", "roughness"])
 
 
 # --------------------------------------------------------------------- prefetch
@@ -382,6 +389,13 @@ def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
 def geometry_of(space):
     box, grid = space.box, space.grid
     return Geometry(box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2])
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def rule_of(space):
+    box = space.box
+    return Rule(box[B_RULE], box[B_RULE + 1], box[B_RULE + 2], box[B_RULE + 3],
+                box[B_RULE + 4])
 
 
 # Not inlined: with five call sites, inlining it into each made the kernels take 28 s
@@ -626,13 +640,13 @@ def cell_remove(i, ncx, d, cells):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def grid_build(state, space):
     """Sort the disks into cells; -1 if all fit, else the first disk that did not."""
-    d, box, grid, cells = state.disks, space.box, space.grid, space.cells
+    d, cells = state.disks, space.cells
+    geo = geometry_of(space)
     cells[:, :] = 0
-    ncx, ncy = grid[0], grid[1]
     for i in range(d.shape[0]):
-        cx = min(max(int(math.floor(d[i].x / box[2])), 0), ncx - 1)
-        cy = min(max(int(math.floor(d[i].y / box[3])), 0), ncy - 1)
-        if not cell_insert(i, cx, cy, ncx, d, cells):
+        cx = min(max(int(math.floor(d[i].x / geo.cw)), 0), geo.ncx - 1)
+        cy = min(max(int(math.floor(d[i].y / geo.ch)), 0), geo.ncy - 1)
+        if not cell_insert(i, cx, cy, geo.ncx, d, cells):
             return i
     return -1
 
@@ -652,7 +666,7 @@ def renormalise(state, space, clock, target_energy):
     for i in range(d.shape[0]):
         advance(d, i, t)
         d[i].t = 0.0
-    rotation = rotational_energy(spin, space.box[B_KAPPA])
+    rotation = rotational_energy(spin, rule_of(space).moment_of_inertia)
     energy = translational_energy(state) + rotation  # + 0.0 without rotation: bit for bit
     scale = 1.0
     if energy > 0.0:
@@ -687,7 +701,8 @@ def predict_all(state, space, queue, t):
     geo = geometry_of(space)
     for i in range(d.shape[0]):
         predict(i, t, d, etime, space.cells, space.near, geo)
-    queue_build(queue.tree, queue.qslot, queue.leaf_base, space.grid[4], etime, d.shape[0])
+    queue_build(queue.tree, queue.qslot, queue.leaf_base, space.grid[G_QUEUE], etime,
+                d.shape[0])
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -724,7 +739,7 @@ def observe(step, t, state, space, clock, record):
     """Record what was asked for at this step. obs = [log stride, snapshot every, start,
     trace every, start]; 0 disables. Recording never changes the state (positions are
     extrapolated into the output), so observers cannot perturb a trajectory."""
-    d, image, box = state.disks, state.image, space.box
+    d, image = state.disks, state.image
     obs = record.obs
     stride = obs[0]
     if stride == 1:  # the usual case, without an integer division per step
@@ -738,7 +753,8 @@ def observe(step, t, state, space, clock, record):
     if every > 0 and step >= obs[2] and (step - obs[2]) % every == 0:
         k = (step - obs[2]) // every
         if k < record.snap_pos.shape[0]:
-            width, height = box[0], box[1]
+            geo = geometry_of(space)
+            width, height = geo.width, geo.height
             for i in range(d.shape[0]):
                 lag = t - d[i].t
                 record.snap_pos[k, i, 0] = d[i].x + d[i].vx * lag + image[i, 0] * width
@@ -778,7 +794,18 @@ def minimum_image(dx, size):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def collide_disks(state, i, j, t, geo, e, r, tc, kappa, beta, clock):
+def kahan_add(clock, total_slot, comp_slot, value):
+    """clock[total_slot] += value, Kahan-compensated (clock[comp_slot]): a running sum over
+    millions of collisions would otherwise drift within a segment. Returns the new sum."""
+    y = value - clock[comp_slot]
+    total = clock[total_slot] + y
+    clock[comp_slot] = (total - clock[total_slot]) - y
+    clock[total_slot] = total
+    return total
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def collide_disks(state, i, j, t, geo, rule, clock):
     """Disks i and j touch at time t (both brought to t): apply the collision rule (rough
     disks: the rough rule with restitution r, roughness beta, inertia kappa), with the TC
     model, and book the energy lost and the virial."""
@@ -789,34 +816,28 @@ def collide_disks(state, i, j, t, geo, e, r, tc, kappa, beta, clock):
         dx = minimum_image(dx, geo.width)
         dy = minimum_image(dy, geo.height)
     dist = math.sqrt(dx * dx + dy * dy)
-    r_now = r
-    if tc > 0.0 and r < 1.0:
+    r_now = rule.normal_restitution
+    if rule.tc_duration > 0.0 and r_now < 1.0:
         # TC model (Luding & McNamara 1998): a disk that collided less than tc ago
         # collides elastically in the normal direction, which stops inelastic collapse.
         # tc is in units of a / v_rms of the current state.
-        tc_now = tc * math.sqrt(d.shape[0] / (2.0 * clock[C_ENERGY]))
+        tc_now = rule.tc_duration * math.sqrt(d.shape[0] / (2.0 * clock[C_ENERGY]))
         if t - tlast[i] < tc_now or t - tlast[j] < tc_now:
             r_now = 1.0
         tlast[i] = t
         tlast[j] = t
     if state.spin.shape[0] > 0:  # rough disks; the running rotational energy as E's
+        kappa = rule.moment_of_inertia
         loss, gn, rot_gain = collide_rough(d, state.spin, i, j, dx / dist, dy / dist,
-                                           r_now, beta, kappa)
-        y = rot_gain - clock[C_ENERGY_ROT_COMP]
-        total = clock[C_ENERGY_ROT] + y
-        clock[C_ENERGY_ROT_COMP] = (total - clock[C_ENERGY_ROT]) - y
-        clock[C_ENERGY_ROT] = total
-        if total < clock[C_ROT_RESUM_BELOW]:
+                                           r_now, rule.roughness, kappa)
+        rotation = kahan_add(clock, C_ENERGY_ROT, C_ENERGY_ROT_COMP, rot_gain)
+        if rotation < clock[C_ROT_RESUM_BELOW]:
             resum_rotation(state.spin, kappa, clock)
     else:
-        loss, gn = collide(d, i, j, dx / dist, dy / dist, e, r_now)
+        loss, gn = collide(d, i, j, dx / dist, dy / dist, rule.tangential_restitution, r_now)
     d[i].count += 1
     d[j].count += 1
-    # Kahan-compensated running energy: no drift within a segment.
-    y = -loss - clock[C_ENERGY_COMP]
-    total = clock[C_ENERGY] + y
-    clock[C_ENERGY_COMP] = (total - clock[C_ENERGY]) - y
-    clock[C_ENERGY] = total
+    kahan_add(clock, C_ENERGY, C_ENERGY_COMP, -loss)
     clock[C_VIRIAL] += 2.0 * 0.5 * (1.0 + r_now) * abs(gn)
 
 
@@ -1053,17 +1074,17 @@ def advance(d, i, t):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def run_segment(n_stop, state, space, queue, ledger, record):
     """Process events until tally[T_STEP] == n_stop, or an early stop (see status codes):
-    pop the earliest event; if stale, re-predict it; else bring the disks involved to now
-    and apply the rule (collision | wall | cell crossing); predict their next events and
-    update the queue; at each step, observe. From N = PREFETCH_FROM_N on, the pipeline's
-    prefetches (large-N pipeline, above) run beside it and change no result."""
+    pop the earliest event; if stale, re-predict it and go on; else bring the disks
+    involved to now and apply the rule (collision | wall | cell crossing); predict their
+    next events and update the queue; at each step, observe. From N = PREFETCH_FROM_N on,
+    the pipeline's prefetches (large-N pipeline, above) run beside it and change no
+    result."""
     d, etime, image = state.disks, state.event_times, state.image
     cells, near = space.cells, space.near
-    q, qslot, leaf_base, design = queue.tree, queue.qslot, queue.leaf_base, space.grid[4]
+    q, qslot, leaf_base = queue.tree, queue.qslot, queue.leaf_base
+    design, count_walls = space.grid[G_QUEUE], space.grid[G_COUNT_WALLS]
     clock, tally = ledger.clock, ledger.tally
-    geo = geometry_of(space)
-    e, r, tc, count_walls = space.box[4], space.box[5], space.box[6], space.grid[3]
-    kappa, beta = space.box[B_KAPPA], space.box[B_BETA]
+    geo, rule = geometry_of(space), rule_of(space)
     n = d.shape[0]
     far = n >= PREFETCH_FROM_N
     ahead = far and design == TREE  # the pipeline reads its guesses off the tree
@@ -1080,44 +1101,47 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             w = prefetch_popped(d, etime, q, cells, leaf_base, i, ahead, geo.ncx, geo.ncy)
         kind = d[i].kind
         j = d[i].partner  # the partner disk (COLLISION), the side (WALL, CELL)
-        stale = kind == COLLISION and d[j].count != d[i].pcount
-        if stale:  # the partner changed course since: re-predict i from that moment
+        if kind == COLLISION and d[j].count != d[i].pcount:
+            # Stale: the partner changed course since. Re-predict i from that moment; not an
+            # event, so neither the clock nor the detectors see it.
             tally[T_STALE] += 1
             advance(d, i, t_event)
+            predict(i, t_event, d, etime, cells, near, geo)
+            if ahead:
+                prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
+            queue_update(q, qslot, leaf_base, design, etime, i)
+            continue
+        det = watch_stall(det, t_event, span_now)
+        if det.stall_events > stall_limit(n):
+            return stop(STALLED, t, det, clock)
+        t = t_event
+        tally[T_EVENTS] += 1
+        tally[T_LAST_I] = i
+        advance(d, i, t)
+        if kind == COLLISION:
+            advance(d, j, t)
+            if far:
+                prefetch_partner(d, cells, j, geo.ncx, geo.ncy)
+            collide_disks(state, i, j, t, geo, rule, clock)
+            record_pair(record.pairs, tally[T_DISK], i, j)
+            tally[T_DISK] += 1
+            tally[T_LAST_J] = j
+        elif kind == WALL:
+            reflect(d, i, j, clock)
+            tally[T_WALL] += 1
+            tally[T_LAST_J] = -1 - j
+        elif cross_cell(d, i, j, image, cells, geo):
+            tally[T_CELL] += 1
         else:
-            det = watch_stall(det, t_event, span_now)
-            if det.stall_events > stall_limit(n):
-                return stop(STALLED, t, det, clock)
-            t = t_event
-            tally[T_EVENTS] += 1
-            tally[T_LAST_I] = i
-            advance(d, i, t)
-            if kind == COLLISION:
-                advance(d, j, t)
-                if far:
-                    prefetch_partner(d, cells, j, geo.ncx, geo.ncy)
-                collide_disks(state, i, j, t, geo, e, r, tc, kappa, beta, clock)
-                record_pair(record.pairs, tally[T_DISK], i, j)
-                tally[T_DISK] += 1
-                tally[T_LAST_J] = j
-            elif kind == WALL:
-                reflect(d, i, j, clock)
-                tally[T_WALL] += 1
-                tally[T_LAST_J] = -1 - j
-            elif cross_cell(d, i, j, image, cells, geo):
-                tally[T_CELL] += 1
-            else:
-                return stop(CELL_FULL, t, det, clock)
-        predict(i, t_event, d, etime, cells, near, geo)
+            return stop(CELL_FULL, t, det, clock)
+        predict(i, t, d, etime, cells, near, geo)
         if ahead:
             prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
-        if kind == COLLISION and not stale:
-            predict(j, t_event, d, etime, cells, near, geo)
+        if kind == COLLISION:
+            predict(j, t, d, etime, cells, near, geo)
             queue_update_pair(q, qslot, leaf_base, design, etime, i, j)
         else:
             queue_update(q, qslot, leaf_base, design, etime, i)
-        if stale:
-            continue
         stepped = kind == COLLISION or (kind == WALL and count_walls == 1)
         det = watch_idle(det, stepped)
         if not stepped:
@@ -1126,7 +1150,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             continue
         tally[T_STEP] += 1
         if clock[C_ENERGY] < clock[C_RESUM_BELOW]:
-            span_now = stall_span_now(n, resum_energy(state, clock, kappa))
+            span_now = stall_span_now(n, resum_energy(state, clock, rule.moment_of_inertia))
         observe(tally[T_STEP], t, state, space, clock, record)
         if tally[T_STEP] >= n_stop:
             return stop(DONE, t, det, clock)

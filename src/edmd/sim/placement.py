@@ -1,4 +1,7 @@
-"""Compiled helpers for building and checking initial states (O(N) with a cell grid)."""
+"""Compiled helpers for building and checking initial states (O(N) with a cell grid).
+
+`grid` is geometry.cell_grid(width, height): (ncx, ncy, cell width, cell height).
+"""
 
 import math
 
@@ -6,27 +9,20 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
-def _grid_shape(width, height):
-    ncx = max(1, int(width / 2.0000001))
-    ncy = max(1, int(height / 2.0000001))
-    return ncx, ncy, width / ncx, height / ncy
-
-
-def placement_grid(n, width, height):
+def placement_grid(n, grid):
     """The cell lists of random_sequential_addition: (head per cell, next per disk)."""
-    ncx, ncy, _, _ = _grid_shape(width, height)
+    ncx, ncy, _, _ = grid
     return -np.ones(ncx * ncy, np.int64), -np.ones(n, np.int64)
 
 
 @njit(cache=True)
-def random_sequential_addition(positions, width, height, lo, walls, uniforms, head, nxt,
-                               placed):
+def random_sequential_addition(positions, width, height, grid, lo, walls, uniforms, head,
+                               nxt, placed):
     """Place disks one by one at uniform random points, rejecting overlaps, after the
     `placed` already in `positions` (cell lists head, nxt from placement_grid).
     Returns how many disks are placed when the points run out (or all are)."""
     n = positions.shape[0]
-    ncx, ncy, cw, ch = _grid_shape(width, height)
+    ncx, ncy, cw, ch = grid
     for k in range(uniforms.shape[0]):
         if placed == n:
             break
@@ -66,12 +62,12 @@ def random_sequential_addition(positions, width, height, lo, walls, uniforms, he
 
 
 @njit(cache=True)
-def first_overlap(positions, width, height, periodic, min_distance):
+def first_overlap(positions, width, height, grid, periodic, min_distance):
     """First pair (i, j) closer than min_distance; (i, -1) for a disk outside the box
     (walls: centres must lie in [1, L - 1]); (-1, -1) if none."""
     n = positions.shape[0]
     tol = 1.0 - 0.5 * min_distance  # the same relative slack as for pairs
-    ncx, ncy, cw, ch = _grid_shape(width, height)
+    ncx, ncy, cw, ch = grid
     head = -np.ones(ncx * ncy, np.int64)
     nxt = -np.ones(n, np.int64)
     for i in range(n):
