@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The SLURM profile, tested for real: a single-node SLURM cluster on localhost (Debian
-# slurm-wlm + munge), the reduced config (config/ci.yaml) run once locally and once through
-# `snakemake --profile profiles/slurm` (one job per seed), and the claims table, every
-# analysis table and every PNG compared byte for byte. Every daemon started here is stopped
+# slurm-wlm + munge), the reduced config (config/ci.yaml) run once locally (or taken from
+# LOCAL_RESULTS, a results/ folder of such a run) and once through
+# `snakemake --profile profiles/slurm` (SEEDS_PER_JOB seeds per SLURM job), and the claims
+# table, every analysis table and every PNG compared byte for byte. Every daemon started here is stopped
 # by its pid on exit. Needs root (apt-get, /etc/slurm/slurm.conf). Called from .ci/run;
 # alone: `.ci/slurm.sh` (KEEP=1 keeps the temporary folder for a look at the logs).
 set -euo pipefail
@@ -130,31 +131,34 @@ copy() {
 copy "$tmp/local"
 copy "$tmp/slurm"
 
-say "local run of config/ci.yaml"
-(cd "$tmp/local" && PYTHONPATH="$tmp/local/src" timeout 900 \
-    snakemake --cores 2 --configfile config/ci.yaml >"$tmp/local.log" 2>&1) ||
-    { tail -30 "$tmp/local.log"; exit 1; }
+if [ -n "${LOCAL_RESULTS:-}" ]; then
+    say "local results from $LOCAL_RESULTS"
+    local_results=$LOCAL_RESULTS
+else
+    say "local run of config/ci.yaml"
+    (cd "$tmp/local" && PYTHONPATH="$tmp/local/src" timeout 900 \
+        snakemake --cores 2 --configfile config/ci.yaml >"$tmp/local.log" 2>&1) ||
+        { tail -30 "$tmp/local.log"; exit 1; }
+    local_results=$tmp/local/results
+fi
 
-# The profile runs one job per seed; on a two-core test node each job's start-up (about 8 s)
-# dominates, so batch two seeds per job here (SEEDS_PER_JOB=1 for the profile's fan-out).
-# The local run batches four (config/ci.yaml): the results must not depend on it. One core
-# per job, as in the profile: two jobs share the node instead of one taking both.
+# On a two-core test node each job's start-up dominates, so two seeds go into one SLURM job
+# here (SEEDS_PER_JOB=1 for the profile's own fan-out, one job per seed); the results must
+# not depend on it.
 seeds_per_job=${SEEDS_PER_JOB:-2}
-say "run of config/ci.yaml through profiles/slurm (seeds_per_job=$seeds_per_job)"
+say "run of config/ci.yaml through profiles/slurm ($seeds_per_job seeds per SLURM job)"
 (cd "$tmp/slurm" && PYTHONPATH="$tmp/slurm/src" timeout 1800 \
     snakemake --profile profiles/slurm --configfile config/ci.yaml --jobs 4 \
-    --config seeds_per_job="$seeds_per_job" batches_per_job=1 threads_per_job=1 \
-    --seconds-between-status-checks 2 \
+    --group-components seeds="$seeds_per_job" --seconds-between-status-checks 2 \
     >"$tmp/slurm.log" 2>&1) || { tail -40 "$tmp/slurm.log"; exit 1; }
 
 # ----------------------------------------------------------------------------- checks
 jobs_seen=$(scontrol show job -o 2>/dev/null | grep -c JobId= || true)
-simulate_jobs=$(find "$tmp/slurm/results/runs" -mindepth 2 -maxdepth 2 -type d | wc -l)
-say "$jobs_seen SLURM jobs, $simulate_jobs simulate batches"
-local_batches=$(find "$tmp/local/results/runs" -mindepth 2 -maxdepth 2 -type d | wc -l)
-[ "$simulate_jobs" -gt "$local_batches" ] ||
-    { echo "slurm.sh: the simulations did not fan out" >&2; exit 1; }
-[ "$jobs_seen" -ge "$simulate_jobs" ] || { echo "slurm.sh: jobs did not go through SLURM" >&2; exit 1; }
+runs=$(find "$tmp/slurm/results/runs" -name 'seed*.h5' | wc -l)
+simulate_jobs=$(((runs + seeds_per_job - 1) / seeds_per_job))
+say "$jobs_seen SLURM jobs, $runs run files in groups of $seeds_per_job"
+[ "$runs" -gt 0 ] && [ "$jobs_seen" -ge "$simulate_jobs" ] ||
+    { echo "slurm.sh: the simulations did not go through SLURM" >&2; exit 1; }
 if scontrol show job -o | grep -v "JobState=COMPLETED" | grep -q JobId=; then
     scontrol show job -o | grep -v "JobState=COMPLETED" >&2
     echo "slurm.sh: not every SLURM job completed" >&2
@@ -163,7 +167,7 @@ fi
 
 # claims.csv and the PNGs byte for byte; the other tables equal except their wall-clock
 # columns (collisions per second differ between any two runs).
-python - "$tmp/local/results" "$tmp/slurm/results" <<'PY'
+python - "$local_results" "$tmp/slurm/results" <<'PY'
 import csv, filecmp, re, sys
 from pathlib import Path
 
@@ -175,10 +179,14 @@ for f in sorted(local.glob("figures/*.png")) + [local / "tables/claims.csv",
     other = slurm / f.relative_to(local)
     if not (other.exists() and filecmp.cmp(f, other, shallow=False)):
         bad.append(str(f.relative_to(local)))
-tables = sorted(local.glob("tables/*.csv"))
+# The default target's tables (a LOCAL_RESULTS folder may hold the sweeps' too).
+tables = [local / f"tables/{name}.csv" for name in
+          ("dissipation", "spectra", "pdf", "displacement", "lorentzian", "claims")]
 for f in tables:
     other = slurm / f.relative_to(local)
-    rows = [list(csv.DictReader(open(p))) if p.exists() else None for p in (f, other)]
+    # Each table's last line is its digest (edmd.pipeline.files), not a row.
+    rows = [list(csv.DictReader(line for line in open(p) if not line.startswith("# sha256")))
+            if p.exists() else None for p in (f, other)]
     strip = [None if r is None else [{k: v for k, v in row.items() if not timing.search(k)}
                                      for row in r] for r in rows]
     if strip[0] != strip[1]:

@@ -12,7 +12,7 @@ from edmd import simulate
 from edmd.sim.engine import Simulation
 from edmd.sim.spec import RunSpec
 from edmd.sim.reference import brute_force
-from edmd.pipeline.files import write_csv
+from edmd.pipeline.files import read_table, write_csv
 
 THROUGHPUT_KEYS = {"N", "area_fraction", "phi", "queue", "collisions", "kernel_seconds",
                    "cpu_seconds", "collisions_per_second", "collisions_per_cpu_second",
@@ -40,7 +40,7 @@ def test_engine_throughput_rows(tmp_path):
     assert {(r["N"], round(r["area_fraction"], 2)) for r in rows} == {
         (64, 0.39), (64, 0.72), (256, 0.39), (256, 0.72)}
     write_csv(tmp_path / "engine.csv", rows)
-    assert (tmp_path / "engine.csv").read_text().count("\n") == 5
+    assert len(read_table(tmp_path / "engine.csv")) == len(rows)
 
 
 def test_same_state_rows_share_one_state_and_one_ratio():

@@ -137,8 +137,10 @@ BAD_CONFIGS = [
     (setter(f"{T}.seeds", 0), [f"{T}.seeds = 0", "an integer in [1, 1000000]"]),
     (setter(f"{T}.seeds", True), [f"{T}.seeds = True", "an integer"]),
     (setter(f"{T}.first_seed", -1), [f"{T}.first_seed = -1", "an integer in [0, "]),
-    (setter("seeds_per_job", 0), ["seeds_per_job = 0", "an integer in [1, "]),
-    (setter("seeds_per_job", "all"), ["seeds_per_job = 'all'", "an integer"]),
+    (setter("analysis.spectrum.null_seed", -1), ["analysis.spectrum.null_seed = -1",
+                                                 "an integer in [0, "]),
+    (setter("analysis.displacement.null_seed", "x"),
+     ["analysis.displacement.null_seed = 'x'", "an integer"]),
     (setter(f"{T}.collisions", 0), [f"{T}.collisions = 0", "an integer in [1, 1000000000000]"]),
     (setter(f"{T}.count_walls", "yes"), [f"{T}.count_walls = 'yes'", "true or false"]),
     # lengths and sampling
@@ -181,8 +183,7 @@ BAD_CONFIGS = [
     # unknown keys, at every level, with the nearest valid name
     (setter(f"{T}.colisions", 2560),
      [f"{T}.colisions: unknown key", "did you mean 'collisions'"]),
-    (rename("seeds_per_job", "seed_per_job"),
-     ["seed_per_job: unknown key", "did you mean 'seeds_per_job'"]),
+    (setter("seeds_per_job", 10), ["seeds_per_job: unknown key"]),
     (setter(f"{T}.observables.snapshot", {"every": 64}),
      [f"{T}.observables.snapshot: unknown key", "did you mean 'snapshots'"]),
     (setter(f"{T}.observables.traces.evry", 4),

@@ -129,6 +129,8 @@ rule table:
         stage_table("{table}"),
     log:
         f"{LOGS}/table/{{table}}.log",
+    benchmark:
+        benchmark_tsv("table", "{table}")
     wildcard_constraints:
         table="|".join(STAGE_TABLES),
     conda:

@@ -177,8 +177,8 @@ rule bench_stress:
 
 
 # Every job of the default target records itself (Snakemake's benchmark: directive, under
-# results/benchmarks/jobs/<rule>/); this rule collects exactly those of the current DAG:
-# {TSV: (rule, job)}.
+# results/benchmarks/jobs/<stage>/, the figures' under jobs/figures/); this rule collects
+# exactly those of the current DAG: {TSV: (rule, job)}.
 RULE_TIME_FILES = (
     {
         benchmark_tsv("simulate", f"{scene}/seed{seed}"): (
@@ -193,6 +193,7 @@ RULE_TIME_FILES = (
         for stage, scenes in STAGE_SCENES.items()
         for scene in scenes
     }
+    | {benchmark_tsv("table", table): ("table", table) for table in STAGE_TABLES}
     | {benchmark_tsv("figures", name): (name, name) for name in FIGURE_NAMES}
     | {benchmark_tsv("claims", "claims"): ("claims", "claims")}
 )

@@ -2,6 +2,7 @@
 # Data flows one way: config -> scenes -> runs -> analysis -> tables -> figures -> claims.
 # Scripts never read the config; they receive what they need through params.
 
+import math
 import os
 import sys
 

@@ -152,6 +152,7 @@ properties:
           null_seed:
             type: integer
             minimum: 0
+            maximum: 4294967295
             default: 19950101
             description: >
               seed of the shuffled-increment nulls: each scene draws them from a generator
@@ -206,6 +207,7 @@ properties:
           null_seed:
             type: integer
             minimum: 0
+            maximum: 4294967295
             default: 19950102
             description: >
               seed of the shuffled displacement fields: each scene draws them from a

@@ -11,3 +11,5 @@ with open(snakemake.log[0], "w") as log, redirect_stdout(log), refusing_damaged_
     inputs = {k: v for k, v in snakemake.input.items() if k != "code"}
     results = stages.STAGES[snakemake.rule](inputs, dict(snakemake.params.items()))
     stages.write(results, dict(snakemake.output.items()))
+    for row in results["row"]:
+        print(", ".join(f"{key} = {value}" for key, value in row.items()))

@@ -10,7 +10,7 @@ P ~ 1 / (1 + 4 rho sin^2(pi f dt) / (1 - rho)^2): Lorentzian with tau_L = sqrt(r
 (1 - rho) = tau (1 - dt^2 / (24 tau^2) + ...) at low f, but flattening near Nyquist.
 Fit Lorentzians below ~0.1 / dt.
 
-Which series and which number the claims table uses (workflow/scripts/single_disk_spectrum.py):
+Which series and which number the claims table uses (edmd.pipeline.stages.single_disk_spectrum):
 the velocity over the instantaneous rms, v_x / sqrt(E(n)/N)
 (`scaled.energy_normalised_velocities`), not v~_x with one eps per run; the tau of
 `fit_lorentzian`; and the slow weight of `two_timescale_fit` to decide whether one time scale

@@ -10,7 +10,7 @@ A scene's keys come from, in order of precedence:
    reading, that reading's paper scene, so that an edited paper scene (phi, N, seeds,
    lengths, observables) carries them with it and the comparison stays like with like;
 5. `scene_defaults:`, the keys every scene shares;
-6. the schema's defaults (workflow/schemas/config.schema.yaml, filled in by config_check).
+6. the schema's defaults (workflow/schemas/config.schema.yaml, filled in by pipeline.config).
 Mappings (`observables`) merge key by key. `run_spec` is the one mapping from a complete
 scene to the fields of the engine's RunSpec (src/edmd/sim/spec.py).
 """
@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import copy
 
-# What makes a control elastic; the control's own keys still win (config_check then refuses
+# What makes a control elastic; the control's own keys still win (pipeline.config then refuses
 # a control that is not elastic).
 CONTROL_DEFAULTS = {"tangential_restitution": 1.0, "normal_restitution": 1.0}
 DERIVED_ROLES = ("control", "stationary", "rotating", "rotating_control")

@@ -4,7 +4,7 @@ Each stage takes `inputs` (paths: `runs`, the scene's run files in seed order; `
 energy series) and `params` (`info`, the scene's description from pipeline.scenes.scene_info,
 and the stage's settings from config `analysis:`), and returns its results by output name:
 a dict of arrays (an .npz output) or a list of table rows (a .csv output). `write` saves them
-under the rule's output paths. The rule's script (workflow/scripts/stage.py) and the sweep
+under the rule's output paths; the rule's log shows the scene's row. The rule's script (workflow/scripts/stage.py) and the sweep
 jobs (workflow/scripts/sweep_batch.py) both call these functions, so a sweep's point is
 analysed exactly as a scene of the paper.
 """
@@ -61,7 +61,6 @@ def dissipation(inputs, params) -> dict:
         series["log_E_rot"] = np.array([run["energy/log_E_rot"] for run in runs])
     run_rows = table_rows.dissipation_run_rows(runs, d)
     row = table_rows.dissipation_row(info, d, run_rows)
-    print(f"{info['scene']}: eps = {d['eps']:.6g} +- {d['eps_err']:.2g} over {len(runs)} runs")
     return dict(series=series, runs=run_rows, row=[row])
 
 
@@ -76,9 +75,6 @@ def energy_spectrum(inputs, params) -> dict:
         data["log_E"], data["eps"], int(data["transient"]), int(data["stride"]),
         info["collisions"], p["sample_every"], p["window"], p["fit_bins"], p["null_repeats"],
         p["null_windows"], np.random.default_rng(p["null_seed"]))
-    print(f"{info['scene']}: slope {s['slope']:.3f} +- {s['slope_err']:.3f}, null "
-          f"{s['null_slope']:.3f} +- {s['null_slope_err']:.3f}, drift-aware null "
-          f"{s['drift_null_slope']:.3f} +- {s['drift_null_slope_err']:.3f}")
     return dict(spectrum=dict(s, scene=info["scene"]), row=[table_rows.spectrum_row(info, s)])
 
 
@@ -102,9 +98,6 @@ def velocity_pdf(inputs, params) -> dict:
              for run in runs]
     d = pdf_protocol(snaps, eps, info["transient"], info["collisions"], params["bins"],
                      params["range"])
-    print(f"{info['scene']}: excess kurtosis pooled {d['kurtosis_pooled']:.3f} +- "
-          f"{d['kurtosis_pooled_err']:.3f}, per snapshot {d['kurtosis_normalised']:.3f} +- "
-          f"{d['kurtosis_normalised_err']:.3f}")
     return dict(pdf=dict({k: d[k] for k in PDF_ARRAYS}, scene=info["scene"]),
                 row=[table_rows.pdf_row(info, d)])
 
@@ -122,10 +115,6 @@ def displacement_field(inputs, params) -> dict:
             for run in runs]
     d = displacement_protocol(runs, info["transient"], p["lag_snapshots"], p["grid"],
                               p["shuffles"], p["levels"], np.random.default_rng(p["null_seed"]))
-    print(f"{info['scene']}: vortex number {d['vortex_number']:.3g} +- "
-          f"{d['vortex_number_err']:.2g} (z {d['vortex_z']:.3g}), enstrophy / shuffled = "
-          f"{d['eddy_ratio']:.3f} +- {d['eddy_ratio_err']:.3f}, coherence / shuffled = "
-          f"{d['coherence_ratio']:.3f} +- {d['coherence_ratio_err']:.3f}")
     field = dict(scene=info["scene"], ratio_mean=d["eddy_ratio"], ratio_err=d["eddy_ratio_err"],
                  ratios=d["ratios"], vortex_mean=d["vortex_number"],
                  vortex_err=d["vortex_number_err"], vortex_null_mean=d["vortex_null_mean"],
@@ -149,10 +138,6 @@ def single_disk_spectrum(inputs, params) -> dict:
                                               if k.startswith("traces/")}) for run in runs]
     d = single_disk_protocol(traces, series["eps"], series, info["transient"],
                              params["segment"])
-    print(f"{info['scene']}: Lorentzian tau = {d['tau']:.4g} +- {d['tau_err']:.2g} (raw "
-          f"{d['tau_raw']:.4g}), autocorrelation tau = {d['tau_acf']:.4g} (raw "
-          f"{d['tau_acf_raw']:.4g}); slow weight {d['slow_weight']:.3f} +- "
-          f"{d['slow_weight_err']:.3f}, tau_slow {d['tau_slow']:.4g}")
     spectrum = dict(scene=info["scene"], fit_fmax=d["fit_fmax"], dt=d["dt"],
                     series=d["series"], rms_log_residual=d["rms_log_residual"],
                     slow_weight=d["slow_weight"], slow_weight_err=d["slow_weight_err"],

@@ -146,7 +146,7 @@ def _combinations(sweep: str, cfg: dict):
 
 
 def _check(sweep: str, where: str, values: dict, scene: dict, schema, analysis):
-    """The checks of a config scene (config_check.check_scene), the message renamed to the
+    """The checks of a config scene (pipeline.config.check_scene), the message renamed to the
     sweep and its point."""
     label = ", ".join(f"{k}={v}" for k, v in values.items())
     prefix = f"sweeps.{sweep}.{where} ({label})"

@@ -1,8 +1,8 @@
 """Minor ticks of log axes: none where an axis spans many decades.
 
 Matplotlib puts eight minor ticks in every decade of a log axis up to ten decades. Across
-more than MINOR_TICK_DECADES decades that comb carries no reading a major tick does not,
-and drawing it was about a quarter of the time of the figures (docs/performance.md).
+more than MINOR_TICK_DECADES decades that comb carries no reading a major tick does not
+and only crowds the axis.
 `save` applies this to every log axis; the locator decides at each draw, so a y range
 widened to clear a legend is judged by its final span.
 """
