@@ -198,3 +198,14 @@ def test_manuscript_phrases_follow_the_parameters():
                                               transient=1280, collisions=2560,
                                               snapshot_every=64)})
     assert differ["e"] == "$e=0.8$ (tight), $e=0.5$ (literal)" and differ["n_disks"] == "$N=64$"
+
+
+def test_a_slow_weight_the_fits_do_not_pin_down_is_called_poorly_identified():
+    from edmd.pipeline.claims import _identified
+
+    row = dict(slow_weight=0.15, slow_weight_identified=False, slow_weight_identified_runs=4.0,
+               seeds=10.0)
+    assert _identified(row) == "; poorly identified: 4 of 10 runs"
+    assert _identified(dict(row, slow_weight_identified=True)) == ""
+    # No slow component at all (weight 0 on its bound) is not a poorly identified one.
+    assert _identified(dict(row, slow_weight=0.0)) == ""

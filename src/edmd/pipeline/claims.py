@@ -152,11 +152,12 @@ def verdict_lorentzian(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weigh
 
 # ----------------------------------------------------------------------------- the table
 def _identified(row, before="; ", after="") -> str:
-    """What the measured text says of a slow weight the runs' fits do not pin down
+    """What the measured text says of a slow weight > 0 that the runs' fits do not pin down
     (analysis.lorentzian: `slow_weight_identified`)."""
-    if row.get("slow_weight_identified") is False:
+    if row.get("slow_weight_identified") is False and _ok(row.get("slow_weight")) and (
+            row["slow_weight"] > 0):
         runs = row.get("slow_weight_identified_runs")
-        share = f" ({runs:.0f} of {row['seeds']:.0f} runs)" if _ok(runs) else ""
+        share = f": {runs:.0f} of {row['seeds']:.0f} runs" if _ok(runs) else ""
         return f"{before}poorly identified{share}{after}"
     return ""
 
