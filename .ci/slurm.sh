@@ -2,7 +2,7 @@
 # The SLURM profile, tested for real: a single-node SLURM cluster on localhost (Debian
 # slurm-wlm + munge), the reduced config (config/ci.yaml) run once locally (or taken from
 # LOCAL_RESULTS, a results/ folder of such a run) and once through
-# `snakemake --profile profiles/slurm` (SEEDS_PER_JOB seeds per SLURM job), and the claims
+# `snakemake --profile profiles/slurm` (SEEDS_PER_GROUP seeds per SLURM job), and the claims
 # table, every analysis table and every PNG compared byte for byte. Every daemon started here is stopped
 # by its pid on exit. Needs root (apt-get, /etc/slurm/slurm.conf). Called from .ci/run;
 # alone: `.ci/slurm.sh` (KEEP=1 keeps the temporary folder for a look at the logs).
@@ -143,20 +143,20 @@ else
 fi
 
 # On a two-core test node each job's start-up dominates, so two seeds go into one SLURM job
-# here (SEEDS_PER_JOB=1 for the profile's own fan-out, one job per seed); the results must
+# here (SEEDS_PER_GROUP=1 for the profile's own fan-out, one job per seed); the results must
 # not depend on it.
-seeds_per_job=${SEEDS_PER_JOB:-2}
-say "run of config/ci.yaml through profiles/slurm ($seeds_per_job seeds per SLURM job)"
+seeds_per_group=${SEEDS_PER_GROUP:-2}
+say "run of config/ci.yaml through profiles/slurm ($seeds_per_group seeds per SLURM job)"
 (cd "$tmp/slurm" && PYTHONPATH="$tmp/slurm/src" timeout 1800 \
     snakemake --profile profiles/slurm --configfile config/ci.yaml --jobs 4 \
-    --group-components seeds="$seeds_per_job" --seconds-between-status-checks 2 \
+    --group-components seeds="$seeds_per_group" --seconds-between-status-checks 2 \
     >"$tmp/slurm.log" 2>&1) || { tail -40 "$tmp/slurm.log"; exit 1; }
 
 # ----------------------------------------------------------------------------- checks
 jobs_seen=$(scontrol show job -o 2>/dev/null | grep -c JobId= || true)
 runs=$(find "$tmp/slurm/results/runs" -name 'seed*.h5' | wc -l)
-simulate_jobs=$(((runs + seeds_per_job - 1) / seeds_per_job))
-say "$jobs_seen SLURM jobs, $runs run files in groups of $seeds_per_job"
+simulate_jobs=$(((runs + seeds_per_group - 1) / seeds_per_group))
+say "$jobs_seen SLURM jobs, $runs run files in groups of $seeds_per_group"
 [ "$runs" -gt 0 ] && [ "$jobs_seen" -ge "$simulate_jobs" ] ||
     { echo "slurm.sh: the simulations did not go through SLURM" >&2; exit 1; }
 if scontrol show job -o | grep -v "JobState=COMPLETED" | grep -q JobId=; then

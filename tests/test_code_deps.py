@@ -109,6 +109,12 @@ def up_to_date(tmp_path_factory):
     return work
 
 
+@pytest.fixture(scope="module")
+def every_job(up_to_date):
+    """{rule: count} of the whole DAG."""
+    return planned(snakemake(up_to_date, "--forceall"))
+
+
 def edited(work, module):
     path = work / module
     os.utime(path, (NEW + 100, NEW + 100))
@@ -123,18 +129,17 @@ def test_editing_the_claims_module_reruns_the_claims(up_to_date):
     assert edited(up_to_date, "src/edmd/pipeline/claims.py") == {"claims": 1, "all": 1}
 
 
-def test_editing_an_analysis_module_reruns_its_stages_and_what_follows(up_to_date):
+def test_editing_an_analysis_module_reruns_its_stages_and_what_follows(up_to_date, every_job):
     jobs = edited(up_to_date, "src/edmd/analysis/pdf.py")
-    every = planned(snakemake(up_to_date, "--forceall"))
     # pdf.py is imported by the stage functions: every stage job, no simulation.
-    assert jobs.get("velocity_pdf") == every["velocity_pdf"] and jobs.get("claims") == 1
+    assert jobs.get("velocity_pdf") == every_job["velocity_pdf"] and jobs.get("claims") == 1
     assert "simulate" not in jobs
 
 
-def test_editing_the_engine_reruns_every_simulation(up_to_date):
+def test_editing_the_engine_reruns_every_simulation(up_to_date, every_job):
     jobs = edited(up_to_date, "src/edmd/sim/kernels.py")
-    every = planned(snakemake(up_to_date, "--forceall"))["simulate"]
-    assert every >= 1 and jobs.get("simulate") == every and jobs.get("claims") == 1
+    assert every_job["simulate"] >= 1 and jobs.get("simulate") == every_job["simulate"]
+    assert jobs.get("claims") == 1
 
 
 def test_a_deleted_run_file_is_simulated_again_by_snakemake_when_a_job_reads_it(up_to_date):
@@ -143,10 +148,10 @@ def test_a_deleted_run_file_is_simulated_again_by_snakemake_when_a_job_reads_it(
     victim = up_to_date / "results/runs/elastic_tight/seed3.h5"
     victim.unlink()
     try:
-        jobs = planned(snakemake(up_to_date, "--forcerun", "dissipation"))
-        assert jobs.get("simulate") == 1 and jobs.get("claims") == 1
         result = snakemake(up_to_date, "--forcerun", "dissipation")
-        assert "results/runs/elastic_tight/seed3.h5" in result.stdout
+        jobs = planned(result)
+        assert jobs.get("simulate") == 1 and jobs.get("claims") == 1
+        assert "output: results/runs/elastic_tight/seed3.h5" in result.stdout
     finally:
         victim.touch()
         os.utime(victim, (NEW, NEW))

@@ -31,19 +31,19 @@ def test_a_duplicate_key_is_refused_naming_file_and_line(tmp_path):
 
 def test_a_yaml_syntax_error_names_file_and_line(tmp_path):
     path = tmp_path / "bad.yaml"
-    path.write_text("seeds_per_job: 4\nreadings: {tight: [paper\nscenes: {}\n")
+    path.write_text("scene_defaults: {seeds: 4}\nreadings: {tight: [paper\nscenes: {}\n")
     with pytest.raises(ConfigError, match=rf"^{path}:3: YAML syntax error"):
         load_config_file(path)
 
 
 def test_snakemake_refuses_a_duplicate_key_in_a_configfile(tmp_path):
     extra = tmp_path / "extra.yaml"
-    extra.write_text("seeds_per_job: 2\nfigure_jobs: 1\nseeds_per_job: 3\n")
+    extra.write_text("claims:\n  sigmas: 2.0\nfigures: {}\nclaims: {sigmas: 3.0}\n")
     result = subprocess.run([sys.executable, "-m", "snakemake", "-n", "--configfile",
                              "config/ci.yaml", str(extra)], cwd=ROOT, capture_output=True,
                             text=True, timeout=120)
     assert result.returncode != 0
-    assert f"Config error: {extra}:3: duplicate key 'seeds_per_job'" in result.stderr
+    assert f"Config error: {extra}:4: duplicate key 'claims'" in result.stderr
 
 
 def check(change):

@@ -139,3 +139,22 @@ def test_a_failing_late_rule_leaves_earlier_results_intact(ci_copy):
     assert result.returncode == 0, result.stderr[-3000:]
     assert fingerprint(ci_copy / "results")["tables/claims.csv"][2] == before[
         "tables/claims.csv"][2]
+
+
+def test_a_valid_file_of_another_scene_is_refused_naming_it(ci_copy):
+    """Was: used silently (tight eps moved; Fig. 5's tight panel showed the literal PDF)."""
+    runs = ci_copy / "results/runs"
+    (runs / "paper_tight/seed1.h5").write_bytes((runs / "paper_literal/seed1.h5").read_bytes())
+    result = run_snakemake(ci_copy, "--cores", "1", "--forcerun",
+                           "results/analysis/paper_tight/energy.npz")
+    assert result.returncode != 0
+    assert ("edmd: results/runs/paper_tight/seed1.h5: not a run of scene paper_tight "
+            "(geometry 'literal' in it, 'tight' asked") in result.stderr, result.stderr[-3000:]
+
+    analysis = ci_copy / "results/analysis"
+    (analysis / "paper_tight/pdf.npz").write_bytes(
+        (analysis / "paper_literal/pdf.npz").read_bytes())
+    result = run_snakemake(ci_copy, "--cores", "1", "results/figures/fig5_pdf.png")
+    assert result.returncode != 0
+    assert ("edmd: results/analysis/paper_tight/pdf.npz: holds scene paper_literal, not "
+            "paper_tight") in result.stderr, result.stderr[-3000:]

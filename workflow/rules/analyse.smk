@@ -138,5 +138,7 @@ rule table:
     resources:
         runtime=5,
         mem_mb=500,
+    params:
+        scenes=lambda wildcards: STAGE_SCENES[STAGE_TABLES[wildcards.table]],
     script:
         "../scripts/table.py"

@@ -191,8 +191,13 @@ def scene_info(scene):
 
 
 def stage_params(**settings):
-    """What a stage receives: the scene's description and its settings from `analysis:`."""
-    return dict(info=lambda wildcards: scene_info(wildcards.scene), **settings)
+    """What a stage receives: the scene's description and run (which every run file it
+    reads must hold) and its settings from `analysis:`."""
+    return dict(
+        info=lambda wildcards: scene_info(wildcards.scene),
+        spec=lambda wildcards: run_spec(wildcards.scene),
+        **settings,
+    )
 
 
 def scene_infos(scenes):

@@ -47,7 +47,8 @@ def analyse_point(point, files, scratch, disks_per_cell) -> tuple[dict, dict | N
     out = {}
     for stage, needed in wanted.items():
         if needed:
-            results = stages.STAGES[stage](inputs, dict(settings[stage], info=info))
+            params = dict(settings[stage], info=info, spec=point["spec"])
+            results = stages.STAGES[stage](inputs, params)
             if stage == "dissipation":  # the energy series the later stages read
                 stages.write(results, dict(series=inputs["series"]))
             out[stage] = results["row"][0]

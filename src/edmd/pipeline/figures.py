@@ -1,36 +1,29 @@
 """What each figure reads: one function per figure (the rules of workflow/rules/figures.smk),
 from its input files and params to the Figure drawn by its function in edmd.plots.
 
-`inputs` maps each named input of the rule to its list of files; every array file names the
-scene that made it (its `scene` array), so files are matched to scenes by that name, never
-by their position in a list. `p` is the rule's params: the scenes' descriptions (`scenes`,
+`inputs` maps each named input of the rule to its list of files, one per scene of the
+params' `scenes`, in their order; every array file names the scene that made it (its
+`scene` array), and a file that holds another scene is refused. `p` is the rule's params: the scenes' descriptions (`scenes`,
 pipeline.scenes.scene_info) and the readings.
 """
 
 from __future__ import annotations
 
 
-def _load(path, keys=None) -> dict:
-    from edmd.pipeline.files import load_arrays
-
-    return load_arrays(path, None if keys is None else [*keys, "scene"])
-
-
 def by_scene(paths, scenes: dict, keys=None) -> dict:
-    """{scene: the file's arrays with its `info`}, for the files of `paths`; a file of a
-    scene that `scenes` does not list, or a scene without its file, is refused."""
+    """{scene: the file's arrays with its `info`}, for the files of `paths` (one per scene of
+    `scenes`, in its order): a file that holds another scene is refused, naming it."""
+    from edmd.pipeline.files import DamagedFileError, load_arrays
+
     out = {}
-    for path in paths:
-        data = _load(path, keys)
-        scene = str(data.pop("scene"))
-        if scene not in scenes:
-            raise ValueError(f"{path}: holds scene {scene!r}, which this figure does not "
-                             f"show ({', '.join(scenes)}); delete it and run snakemake again")
+    for path, scene in zip(paths, scenes, strict=True):
+        data = load_arrays(path, None if keys is None else [*keys, "scene"])
+        held = str(data.pop("scene"))
+        if held != scene:
+            raise DamagedFileError(f"{path}: holds scene {held}, not {scene}; delete it and "
+                                   "run snakemake again")
         out[scene] = dict(data, info=scenes[scene])
-    missing = [s for s in scenes if s not in out]
-    if missing:
-        raise ValueError(f"no input holds scene {missing[0]!r}: {', '.join(paths)}")
-    return {scene: out[scene] for scene in scenes}
+    return out
 
 
 def _pairs(data, readings):

@@ -16,18 +16,35 @@ import numpy as np
 from edmd.pipeline import rows as table_rows
 
 
-def read_runs(paths, datasets, attrs=()) -> list[dict]:
+def read_runs(paths, datasets, attrs=(), params=None) -> list[dict]:
     """The named datasets and attributes of each run file (edmd.sim.runfile.read_datasets):
-    a missing, truncated or damaged file raises RunFileError naming it."""
-    from edmd.sim.runfile import read_datasets
+    a missing, truncated or damaged file raises RunFileError naming it. With `params`, each
+    file must hold the run the scene describes (`spec`, with the file's seed): a valid run
+    file of another scene or another parameter is refused like a damaged one."""
+    from edmd.sim.runfile import RunFileError, read_datasets, run_differences
+    from edmd.sim.spec import RunSpec
 
-    return [read_datasets(path, datasets, attrs) for path in paths]
+    runs = [read_datasets(path, datasets, [*attrs, "seed", "spec"]) for path in paths]
+    if params is not None:
+        for path, run in zip(paths, runs):
+            wanted = RunSpec.from_dict({**params["spec"], "seed": int(run["seed"])})
+            differences = run_differences(run["spec"], wanted)
+            if differences:
+                raise RunFileError(f"{path}: not a run of scene {params['info']['scene']} "
+                                   f"({differences}); delete it and run snakemake again")
+    return runs
 
 
-def load_series(path, keys=None) -> dict:
-    from edmd.pipeline.files import load_arrays
+def load_series(path, keys=None, info=None) -> dict:
+    """The arrays of an energy series (stage dissipation); with `info`, it must be the
+    series of that scene."""
+    from edmd.pipeline.files import DamagedFileError, load_arrays
 
-    return load_arrays(path, keys)
+    data = load_arrays(path, None if keys is None else [*keys, "scene"])
+    if info is not None and str(data["scene"]) != info["scene"]:
+        raise DamagedFileError(f"{path}: the energy series of scene {data['scene']}, not of "
+                               f"{info['scene']}; delete it and run snakemake again")
+    return data
 
 
 def check_seeds(info: dict, runs: list[dict], what: str):
@@ -47,8 +64,8 @@ def dissipation(inputs, params) -> dict:
     info = params["info"]
     rotating = "kappa" in info  # rough disks: log_E is the total, log_E_rot its part
     runs = read_runs(inputs["runs"], ["energy/log_E"] + ["energy/log_E_rot"] * rotating,
-                     attrs=["seed", "collisions_per_second", "energy/stride",
-                            "counters/wall_hits", "counters/disk_collisions"])
+                     attrs=["collisions_per_second", "energy/stride",
+                            "counters/wall_hits", "counters/disk_collisions"], params=params)
     check_seeds(info, runs, "run files")
     stride = int(runs[0]["energy/stride"])
     log_E = np.array([run["energy/log_E"] for run in runs])
@@ -70,7 +87,7 @@ def energy_spectrum(inputs, params) -> dict:
     from edmd.analysis.spectra import energy_spectrum_protocol
 
     info, p = params["info"], params
-    data = load_series(inputs["series"], ["stride", "transient", "eps", "log_E"])
+    data = load_series(inputs["series"], ["stride", "transient", "eps", "log_E"], info)
     s = energy_spectrum_protocol(
         data["log_E"], data["eps"], int(data["transient"]), int(data["stride"]),
         info["collisions"], p["sample_every"], p["window"], p["fit_bins"], p["null_repeats"],
@@ -90,9 +107,9 @@ def velocity_pdf(inputs, params) -> dict:
     from edmd.analysis.pdf import pdf_protocol
 
     info = params["info"]
-    eps = load_series(inputs["series"], ["eps"])["eps"]
+    eps = load_series(inputs["series"], ["eps"], info)["eps"]
     runs = read_runs(inputs["runs"], ["snapshots/n_col", "snapshots/velocities",
-                                      "snapshots/log_velocity_unit"], attrs=["seed"])
+                                      "snapshots/log_velocity_unit"], params=params)
     check_seeds(info, runs, "run files")
     snaps = [{k.split("/")[1]: run[k] for k in run if k.startswith("snapshots/")}
              for run in runs]
@@ -109,7 +126,7 @@ def displacement_field(inputs, params) -> dict:
 
     info, p = params["info"], params
     runs = read_runs(inputs["runs"], ["snapshots/n_col", "snapshots/positions"],
-                     attrs=["seed", "box_width", "box_height"])
+                     attrs=["box_width", "box_height"], params=params)
     check_seeds(info, runs, "run files")
     runs = [dict(run, n_col=run["snapshots/n_col"], positions=run["snapshots/positions"])
             for run in runs]
@@ -128,9 +145,10 @@ def single_disk_spectrum(inputs, params) -> dict:
     from edmd.analysis.lorentzian import single_disk_protocol
 
     info = params["info"]
-    series = load_series(inputs["series"], ["seeds", "eps", "n_col", "log_E"])
+    series = load_series(inputs["series"], ["seeds", "eps", "n_col", "log_E"], info)
     runs = read_runs(inputs["runs"], ["traces/n_col", "traces/velocities",
-                                      "traces/log_velocity_unit"], attrs=["seed", "n_disks"])
+                                      "traces/log_velocity_unit"], attrs=["n_disks"],
+                     params=params)
     check_seeds(info, runs, "run files")
     if [int(s) for s in series["seeds"]] != [int(run["seed"]) for run in runs]:
         raise ValueError(f"{info['scene']}: energy series and run files disagree on seeds")
@@ -153,7 +171,7 @@ def clustering(inputs, params) -> dict:
 
     info = params["info"]
     runs = read_runs(inputs["runs"], ["snapshots/n_col", "snapshots/positions"],
-                     attrs=["seed", "box_width", "box_height"])
+                     attrs=["box_width", "box_height"], params=params)
     check_seeds(info, runs, "run files")
     summary = clustering_summary(
         ((run["snapshots/n_col"], run["snapshots/positions"], float(run["box_width"]),

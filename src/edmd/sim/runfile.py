@@ -408,7 +408,8 @@ def read_checkpoint(path, spec: RunSpec, arrays: dict) -> dict:
             if not f.attrs.get("complete", False) or f.attrs.get(DIGEST_ATTR) != attrs_digest(f):
                 refuse("damaged checkpoint (its attributes do not match their checksum)")
             if f.attrs["spec_sha256"] != spec_digest(spec):
-                refuse(f"checkpoint of another run ({_differences(f.attrs['spec'], spec)})",
+                differences = run_differences(f.attrs["spec"], spec) or "another description"
+                refuse(f"checkpoint of another run ({differences})",
                        "use another --checkpoint path for this run, or delete it if that "
                        "run is not needed")
             g = f["arrays"]
@@ -432,7 +433,8 @@ def read_checkpoint(path, spec: RunSpec, arrays: dict) -> dict:
     return values
 
 
-def _differences(stored_json, spec: RunSpec) -> str:
+def run_differences(stored_json, spec: RunSpec) -> str:
+    """How a stored run description differs from `spec` (up to three keys), or ""."""
     try:
         stored = json.loads(stored_json)
     except ValueError:
@@ -440,4 +442,4 @@ def _differences(stored_json, spec: RunSpec) -> str:
     mine = json.loads(spec.to_json())
     diff = [f"{k} {stored.get(k)!r} in it, {mine.get(k)!r} asked"
             for k in sorted(set(stored) | set(mine)) if stored.get(k) != mine.get(k)]
-    return "; ".join(diff[:3]) or "another description"
+    return "; ".join(diff[:3])
