@@ -38,9 +38,9 @@ include: "workflow/rules/figures.smk"
 include: "workflow/rules/claims.smk"
 include: "workflow/rules/notebooks.smk"
 include: "workflow/rules/benchmarks.smk"
-include: "workflow/rules/paper.smk"
 include: "workflow/rules/sweep_scenes.smk"
 include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/paper.smk"
 
 
 rule all:

@@ -183,7 +183,8 @@ def test_a_point_gets_the_message_its_scene_would_get_in_the_config(key, value):
     assert str(in_sweep.value)[len(where):] == str(in_config.value)[len("scenes.paper_tight."):]
 
 
-def test_a_bad_sweep_stops_snakemake_before_any_job(tmp_path):
+def test_a_bad_sweep_stops_the_sweeps_before_any_job_and_not_the_default_target(tmp_path):
+    """Was: a sweep's error stopped `snakemake` although no sweep was asked for."""
     import subprocess
 
     config = copy.deepcopy(CI)
@@ -191,12 +192,19 @@ def test_a_bad_sweep_stops_snakemake_before_any_job(tmp_path):
     path = tmp_path / "bad.yaml"
     path.write_text(yaml.safe_dump(config))
     snakemake = Path(__import__("sys").executable).parent / "snakemake"
-    done = subprocess.run([str(snakemake), "-n", "sweeps", "--configfile", str(path)],
-                          cwd=ROOT, capture_output=True, text=True)
+
+    def dry_run(*targets):
+        return subprocess.run([str(snakemake), "-n", *targets, "--configfile", str(path)],
+                              cwd=ROOT, capture_output=True, text=True)
+
+    done = dry_run("sweeps")
     assert done.returncode != 0
     text = done.stderr + done.stdout
     assert "Config error: sweeps.e_phi.grid (" in text and "phi=0.5" in text
     assert ").phi = 0.5: must be a number in [1, 100]" in text
+    assert dry_run("paper").returncode != 0
+    done = dry_run()
+    assert done.returncode == 0, done.stderr[-2000:]
 
 
 def test_jobs_balance_their_cost():

@@ -35,8 +35,8 @@ rule paper:
         tex="paper/ms.tex",
         generated=rules.paper_numbers.output,
         figures=all_figures(),
-        # The section on the sweeps (workflow/rules/sweeps.smk, included after this file).
-        sweeps=lambda wildcards: [SWEEP_SECTION, *sweep_figure_files()],
+        # The section on the sweeps (workflow/rules/sweeps.smk).
+        sweeps=sweeps_checked(lambda: [SWEEP_SECTION, *sweep_figure_files()]),
     output:
         f"{PAPER}/ms.pdf",
     log:

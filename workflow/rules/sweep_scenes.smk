@@ -1,14 +1,19 @@
-# The scenes, jobs and paths of the sweeps (config sweeps:, src/edmd/pipeline/sweep_plan.py); their rules
-# are in workflow/rules/sweeps.smk. Expanded (and checked) when the workflow is read, so a
-# bad axis value stops snakemake before any job.
+# The scenes, jobs and paths of the sweeps (config sweeps:, src/edmd/pipeline/sweep_plan.py);
+# their rules are in workflow/rules/sweeps.smk. Expanded (and checked) when the workflow is
+# read. The sweeps are not in the default target: a bad sweep stops, before any job, only
+# the targets that need it (sweeps, paper), with its one-line message.
+
+from snakemake.exceptions import WorkflowError
 
 from edmd.pipeline.sweep_plan import (
+    SweepPlan,
     expand_sweeps,
     is_elastic,
     job_batches,
     scaled_analysis,
 )
 
+SWEEP_ERROR = None
 try:
     SWEEP_PLAN = expand_sweeps(
         config["sweeps"],
@@ -17,7 +22,21 @@ try:
         ANALYSIS,
     )
 except ConfigError as err:
-    sys.exit(f"Config error: {err}")
+    SWEEP_ERROR = f"Config error: {err}"
+    SWEEP_PLAN = SweepPlan()
+
+
+def sweeps_checked(inputs):
+    """An input function that stops with the sweeps' config error, if there is one."""
+
+    def checked(wildcards):
+        if SWEEP_ERROR:
+            raise WorkflowError(SWEEP_ERROR)
+        return inputs()
+
+    return checked
+
+
 SWEEP_SCENES.update(SWEEP_PLAN.scenes)
 
 # The sweep wildcard matches only the sweeps' names (never e.g. results/tables/sweep_x.csv

@@ -76,40 +76,40 @@ rule sweep_table:
 
 rule sweeps:
     input:
-        sweep_tables(),
-        sweep_figure_files(),
-        CLAIMS_MAP,
-        SWEEP_BENCHMARK,
+        sweeps_checked(
+            lambda: [
+                *sweep_tables(),
+                *sweep_figure_files(),
+                CLAIMS_MAP,
+                SWEEP_BENCHMARK,
+            ]
+        ),
 
 
-for _sweep in SWEEP_PLAN.points:
-
-    rule:
-        name:
-            f"sweep_maps_{_sweep}"
-        input:
-            table=sweep_table(_sweep),
-            code=code_of("sweep_maps.py"),
-        output:
-            [
-                f
-                for family in sweep_families(_sweep)
-                for f in sweep_report_figure(f"{_sweep}_{family}", "sweep_map")
-            ],
-        log:
-            f"{LOGS}/sweeps/{_sweep}_maps.log",
-        conda:
-            "../envs/edmd.yaml"
-        resources:
-            runtime=10,
-            mem_mb=2000,
-        params:
-            sweep=_sweep,
-            kind=sweep_kind(_sweep),
-            families=sweep_families(_sweep),
-            paper_scenes=SWEEP_PAPER_SCENES,
-        script:
-            "../scripts/sweep_maps.py"
+# One figure per sweep and measure family: heat maps over (e, phi), or measures against N
+# for a sweep over the system size (edmd.plots.sweeps).
+rule sweep_map:
+    input:
+        table=sweep_table("{sweep}"),
+        code=code_of("sweep_maps.py"),
+    output:
+        sweep_report_figure("{sweep}_{family}", "sweep_map"),
+    log:
+        f"{LOGS}/sweeps/{{sweep}}_{{family}}.log",
+    wildcard_constraints:
+        sweep=SWEEP_NAMES,
+        family="|".join([*SWEEP_FAMILIES, "size"]),
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=10,
+        mem_mb=2000,
+    params:
+        kind=lambda wildcards: sweep_kind(wildcards.sweep),
+        measures=lambda wildcards: sweep_families(wildcards.sweep)[wildcards.family],
+        paper_scenes=SWEEP_PAPER_SCENES,
+    script:
+        "../scripts/sweep_maps.py"
 
 
 rule sweep_summary:
