@@ -107,3 +107,29 @@ def test_random_placement_does_not_depend_on_the_block_size():
         states.append((pos, rng.random(4)))
     np.testing.assert_array_equal(states[0][0], states[1][0])
     np.testing.assert_array_equal(states[0][1], states[1][1])
+
+
+def test_a_run_longer_than_the_time_bound_is_refused_before_any_job():
+    """Was: 1e10 collisions per run accepted, a job estimated at months started."""
+    from edmd.pipeline.config import SLOWEST_RATE
+
+    root = Path(__file__).resolve().parents[1]
+    schema = root / "workflow/schemas/config.schema.yaml"
+
+    def config(**limits):
+        c = yaml.safe_load((root / "config/ci.yaml").read_text())
+        sparse = {"every": 1280}  # light observers: only the run's length matters here
+        c["scenes"]["elastic_tight"] = {"collisions": 10**10, "observables": {
+            "energy": {"stride": 1280}, "snapshots": sparse, "traces": sparse}}
+        if limits:
+            c["limits"] = limits
+        return c
+
+    with pytest.raises(ConfigError) as err:
+        check_config(config(), schema)
+    hours = (10**10 + 1280) / SLOWEST_RATE / 3600
+    message = str(err.value)
+    assert message.startswith("scenes.elastic_tight: transient + collisions = 1e+10")
+    assert f"up to {hours:,.0f} CPU hours" in message
+    assert "limits.cpu_hours_per_run = 24: shorten the run or raise the bound" in message
+    check_config(config(cpu_hours_per_run=hours * 1.01), schema)  # the raised bound admits it

@@ -250,6 +250,21 @@ properties:
           bounces: {type: integer, minimum: 1, maximum: 100000, default: 60}
           seed: {type: integer, minimum: 0, maximum: 9223372036854775807, default: 1}
 
+  limits:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: Bounds every scene is checked against before any job.
+    properties:
+      cpu_hours_per_run:
+        type: number
+        exclusiveMinimum: 0
+        maximum: 1000000
+        default: 24
+        description: >
+          estimated CPU hours of one run (one seed) at most; the estimate takes the
+          engine's slowest measured rate (edmd.pipeline.config.SLOWEST_RATE)
+
   claims:
     type: object
     additionalProperties: false
@@ -284,6 +299,27 @@ properties:
         exclusiveMinimum: 0
         default: 0.2
         description: relative difference of relaxation times still called indistinguishable
+      gaussian_margin:
+        type: number
+        minimum: 0
+        default: 0.1
+        description: >
+          excess kurtosis of the elastic control still called Gaussian beyond its error bar:
+          |kurtosis| <= sigmas errors + this
+      kurtosis_resolution:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.5
+        description: >
+          the PDF claim, when not reproduced, is inconclusive if the inelastic run's kurtosis
+          error bar (sigmas errors) is wider than this, else not reproduced
+      lorentzian_max_residual:
+        type: number
+        exclusiveMinimum: 0
+        default: 0.35
+        description: >
+          largest rms log residual of a single-disk spectrum's Lorentzian fit still called a
+          Lorentzian (larger, for either run: not reproduced)
 
 $defs:
   scene:

@@ -196,6 +196,25 @@ def _check_run_spec(name: str, s: dict):
         raise ConfigError(f"scenes.{name}.{key}{text[len(field):]}") from None
 
 
+# Collisions per CPU second of the engine in its slowest measured state, a dilute gas (area
+# fraction 0.02: 0.09e6; dense states run at 0.6e6 to 2e6): a run's time is estimated from it,
+# so the estimate errs on the long side.
+SLOWEST_RATE = 1e5
+
+
+def _check_time(name: str, s: dict, limits: dict):
+    """The run's estimated CPU time within limits.cpu_hours_per_run."""
+    collisions = s["transient"] + s["collisions"]
+    hours = collisions / SLOWEST_RATE / 3600
+    bound = limits["cpu_hours_per_run"]
+    if hours > bound:
+        raise ConfigError(
+            f"scenes.{name}: transient + collisions = {collisions:.4g} collisions per run "
+            f"would take up to {hours:,.0f} CPU hours (at {SLOWEST_RATE:.0e} collisions per CPU "
+            f"second, the engine's slowest measured rate); the bound is "
+            f"limits.cpu_hours_per_run = {bound:g}: shorten the run or raise the bound")
+
+
 def _check_sampling(name: str, s: dict, analysis: dict):
     """Lengths and sampling intervals that fit the series the analyses need."""
     p = f"scenes.{name}"
@@ -350,13 +369,15 @@ def check_scene(name: str, scene: dict, schema, analysis: dict):
 
 def check_cross_keys(config: dict):
     """What the schema cannot express (its `maximum:`s bound each key alone): each scene's
-    run, its memory included, its sampling, the readings, the number of jobs, Fig. 1."""
+    run, its memory and time included, its sampling, the readings, the number of jobs,
+    Fig. 1."""
     # Paper scenes before the scenes derived from them: a bad inherited value is reported
     # where it was written.
     derived = scene_keys.base_scenes(config["readings"])
     names = sorted(config["scenes"], key=lambda name: name in derived)
     for name in names:
         _check_run_spec(name, config["scenes"][name])
+        _check_time(name, config["scenes"][name], config["limits"])
         _check_sampling(name, config["scenes"][name], config["analysis"])
     _check_readings(config)
     _check_jobs(config)

@@ -53,6 +53,7 @@ def dissipation_row(info: dict, d: dict, run_rows: list[dict]) -> dict:
 
     return dict(
         **_scene(info, "geometry", "phi", "e", "r", "n_disks"), seeds=len(run_rows),
+        count_walls=bool(info.get("count_walls", False)),
         collisions=info["collisions"], transient=info["transient"], eps=d["eps"],
         eps_err=d["eps_err"], eps_dilute_limit=dilute_limit(info),
         kappa=float(info.get("kappa", 0.0)), beta=float(info.get("beta", float("nan"))),

@@ -160,6 +160,7 @@ def scene_info(name: str, s: dict) -> dict:
         first_seed=s["first_seed"],
         transient=s["transient"],
         collisions=s["collisions"],
+        count_walls=s["count_walls"],
         # Rough disks: what replaces e in every label (alpha is r).
         **({"kappa": s["moment_of_inertia"], "beta": roughness(s)}
            if s["moment_of_inertia"] > 0 else {}),

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from edmd.plots.labels import describe, panel_label
+from edmd.plots.labels import collisions_axis, describe, panel_label
 from edmd.plots.style import use_style
 
 
@@ -46,7 +46,7 @@ def energy_figure(series):
             ax.axvspan(0, t0, fc="0.9", ec="0.6", lw=0.6, label="transient (discarded)")
         ax.set_yscale("log")
         ax.set_xlim(0, n[-1])
-        ax.set_xlabel("$n_{col}$ (disk-disk collisions)")
+        ax.set_xlabel(collisions_axis(s["info"]))
         ax.set_ylabel("$E(n_{col}) / E(0)$")
         ax.set_title(describe(s["info"]))
         ax.legend(loc="lower left")
@@ -80,7 +80,7 @@ def scaled_energy_figure(series):
                    label=f"± rms fluctuation ({100 * spread:.0f}% of the mean)")
         ax.set_xlim(n[0], n[-1])
         ax.set_ylim(bottom=0)
-        ax.set_xlabel("$n_{col}$")
+        ax.set_xlabel(collisions_axis(s["info"]))
         ax.set_ylabel(r"$\tilde E / \langle \tilde E \rangle$,  $\tilde E = E\,"
                       r"e^{\varepsilon n_{col}}$")
         ax.set_title(describe(s["info"]))

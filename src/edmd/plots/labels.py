@@ -21,6 +21,14 @@ def describe(info: dict, seeds: bool = True, multiline: bool = True) -> str:
     return text
 
 
+def collisions_axis(*infos) -> str:
+    """The label of an n_col axis: what n_col counts in the runs shown (config count_walls)."""
+    walls = {bool(info.get("count_walls", False)) for info in infos}
+    counted = ("disk-disk and wall collisions" if walls == {True} else "disk-disk collisions"
+               if walls == {False} else "disk-disk collisions, with wall hits in some runs")
+    return f"$n_{{col}}$ ({counted})"
+
+
 def describe_pair(paper: dict, control: dict) -> str:
     """Caption of a panel comparing a scene with its elastic control (two lines). A parameter
     the two share is stated once, one they do not share as 'paper vs control'."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from edmd.plots.labels import panel_label
+from edmd.plots.labels import collisions_axis, panel_label
 from edmd.plots.limits import lowest_positive
 from edmd.plots.style import use_style
 
@@ -38,7 +38,7 @@ def _energies(ax, energies):
         else:
             ax.plot(n, (log_e.mean(axis=0) - per_disk) / np.log(10), color=colour, lw=0.9,
                     label=label_of(s["info"]) + ": $E$")
-    ax.set_xlabel("$n_{col}$")
+    ax.set_xlabel(collisions_axis(*(s["info"] for s in energies)))
     ax.set_ylabel(r"$\log_{10}(E / N)$ (mean of log over seeds)")
     ax.legend(fontsize=5.5, loc="lower left")
 
@@ -89,6 +89,15 @@ def _eddies(ax, eddies):
     ax.set_ylim(0, 1.3 * top)
 
 
+def _lengths(rows) -> str:
+    """The transient and observation of the runs shown, stated once if all share them."""
+    infos = [e["info"] for row in rows for e in row["eddies"]]
+    transients = sorted({int(i["transient"]) for i in infos})
+    observed = sorted({int(i["collisions"]) for i in infos})
+    return (f"transient {' / '.join(map(str, transients))}, "
+            f"{' / '.join(map(str, observed))} collisions observed")
+
+
 def rotation_figure(rows):
     """rows: one dict per geometry reading with `reading`, `info` (the paper scene's),
     `energies` (dicts n_col, log_E [S, n] (, log_E_rot), info), `spectra` (spectrum.npz
@@ -124,6 +133,5 @@ def rotation_figure(rows):
                                                 if "kappa" not in e["info"]}))
     fig.suptitle("Fig. S2  Rough disks that rotate (I = $\\kappa$ m a$^2$, $\\kappa$ = "
                  f"{kappas}; roughness $\\beta$ = {betas}) against the paper's disks (no "
-                 f"rotation, e = {plain}); transient {int(rows[0]['info']['transient'])}, "
-                 f"{int(rows[0]['info']['collisions'])} collisions observed")
+                 f"rotation, e = {plain}); {_lengths(rows)}")
     return fig
