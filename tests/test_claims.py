@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import inspect
+import math
+import re
 import sys
 from pathlib import Path
 
 import pytest
+import yaml
 
 try:
     import edmd  # noqa: F401
@@ -18,6 +22,7 @@ from edmd.pipeline.claims import NOT_REPRODUCED as NOT
 from edmd.pipeline.claims import REPRODUCED as REP
 
 NAN = float("nan")
+ROOT = Path(__file__).resolve().parents[1]
 
 
 @pytest.mark.parametrize("first, first_err, second, second_err, expected", [
@@ -52,9 +57,13 @@ def test_differs_from_null():
 
 
 def test_non_gaussian_verdict():
-    assert c.verdict_non_gaussian(1.5, 0.3, 0.01, 0.02, 2) == REP
-    assert c.verdict_non_gaussian(0.02, 0.02, 0.0, 0.02, 2) == NOT
-    assert c.verdict_non_gaussian(0.3, 0.4, 0.0, 0.02, 2) == INC
+    assert c.verdict_non_gaussian(1.5, 0.3, 0.01, 0.02, 2, 0.1, 0.5) == REP
+    assert c.verdict_non_gaussian(0.02, 0.02, 0.0, 0.02, 2, 0.1, 0.5) == NOT
+    assert c.verdict_non_gaussian(0.3, 0.4, 0.0, 0.02, 2, 0.1, 0.5) == INC
+    # The stationary tight row: e = 1 at -0.154 +- 0.051 is within 2 sigma + 0.1 of 0.
+    assert c.verdict_non_gaussian(1.5, 0.2, -0.154, 0.051, 2, 0.1, 0.5) == REP
+    assert c.verdict_non_gaussian(1.5, 0.2, -0.154, 0.051, 2, 0.0, 0.5) == NOT
+    assert c.verdict_non_gaussian(1.5, 0.3, -0.154, 0.051, 2, 0.0, 0.5) == INC  # 2 sigma > 0.5
 
 
 def test_eddy_verdict():
@@ -65,18 +74,21 @@ def test_eddy_verdict():
 
 
 def test_lorentzian_verdict():
-    ok = dict(residual_a=0.05, residual_b=0.05, tolerance=0.2, sigmas=2)
+    ok = dict(residual_a=0.05, residual_b=0.05, tolerance=0.2, sigmas=2, max_residual=0.35,
+              weight_max=0.1)
     single = (0.01, 0.01, 0.0, 0.01)
     assert c.verdict_lorentzian(100, 3, 105, 3, weight_a=single[0], weight_err_a=single[1],
                                 weight_b=single[2], weight_err_b=single[3], **ok) == REP
-    assert c.verdict_lorentzian(100, 3, 200, 3, 0.05, 0.05, *single, 0.2, 2) == NOT  # taus
-    assert c.verdict_lorentzian(100, 3, 100, 3, 0.9, 0.1, *single, 0.2, 2) == NOT  # bad fit
+    limits = (0.2, 2, 0.35, 0.1)  # tau_tolerance, sigmas, max_residual, slow_weight_max
+    assert c.verdict_lorentzian(100, 3, 200, 3, 0.05, 0.05, *single, *limits) == NOT  # taus
+    assert c.verdict_lorentzian(100, 3, 100, 3, 0.9, 0.1, *single, *limits) == NOT  # bad fit
     # The literal box: a slow component of weight 0.45 +- 0.05 at e = 0.5 -> two time scales.
-    assert c.verdict_lorentzian(124, 3, 104, 2, 0.05, 0.05, 0.45, 0.05, 0.04, 0.02, 0.2, 2) \
-        == NOT
+    assert c.verdict_lorentzian(124, 3, 104, 2, 0.05, 0.05, 0.45, 0.05, 0.04, 0.02,
+                                *limits) == NOT
     # Weight 0.15 +- 0.06 straddles 0.1: cannot tell.
-    assert c.verdict_lorentzian(106, 2, 117, 5, 0.05, 0.05, 0.15, 0.06, 0.0, 0.0, 0.2, 2) == INC
-    assert c.verdict_lorentzian(NAN, 3, 100, 3, 0.05, 0.05, *single, 0.2, 2) == INC
+    assert c.verdict_lorentzian(106, 2, 117, 5, 0.05, 0.05, 0.15, 0.06, 0.0, 0.0,
+                                *limits) == INC
+    assert c.verdict_lorentzian(NAN, 3, 100, 3, 0.05, 0.05, *single, *limits) == INC
 
 
 THRESHOLDS = dict(sigmas=2.0, eps_drift_max=0.2, slope_tolerance=0.3, tau_tolerance=0.2,
@@ -166,6 +178,314 @@ def test_rows_name_the_parameters_of_their_scenes():
     scenes = {s: dict(geometry="tight", phi=1.3, e=e, r=1.0, n_disks=64, seeds=4,
                       transient=1280, collisions=2560) for s, e in (("p", 0.8), ("c", 1.0))}
     assert "| p | tight | 1.3 | 0.8 | 1 | 64 | 4 | 1280 | 2560 |" in c.markdown(rows, scenes)
+
+
+# ----------------------------------------------------------------------------- criterion = verdict
+# Each row's criterion is read as a rule: the test's templates below are that text with {N} for
+# a number and {P} for a percentage; each oracle applies the rule with the numbers read from the
+# row's own text (never from the thresholds), to the row's inputs. Inputs sit just below, at and
+# just above every threshold; the expected verdict of each case is also written out by hand.
+# A threshold the verdict uses but the text does not print (or prints with another value) makes
+# the oracle disagree with the verdict somewhere in the cases.
+H = 2.0 ** -24  # "just below / above": a step far above rounding, far below every threshold
+# Dyadic thresholds: a case "at" a threshold is exactly at it in floating point.
+EXACT = dict(sigmas=2.0, eps_drift_max=0.25, slope_tolerance=0.25, tau_tolerance=0.25,
+             slow_weight_max=0.125, gaussian_margin=0.125, kurtosis_resolution=0.5,
+             lorentzian_max_residual=0.375)
+OTHER = dict(sigmas=3.0, eps_drift_max=0.125, slope_tolerance=0.5, tau_tolerance=0.5,
+             slow_weight_max=0.25, gaussian_margin=0.0, kurtosis_resolution=0.25,
+             lorentzian_max_residual=0.5)
+THRESHOLD_SETS = [("defaults", c.DEFAULT_THRESHOLDS, False), ("exact", EXACT, True),
+                  ("other", OTHER, False)]
+
+TEMPLATES = {
+    "exponential": "eps of the two halves differ by <= {P} of their mean, with {N} sigma <= {P}; "
+                   "not reproduced if by > {P} and > {N} sigma, else inconclusive",
+    "rate": "eps > {N} sigma; not reproduced if eps <= -{N} sigma, else inconclusive",
+    "spectrum": "slope within {N} ± ({N} + {N} sigma) and {N} sigma <= {N}; not reproduced if "
+                "outside, else inconclusive",
+    "null": "slope differs from the null's by > {N} sigma, else not reproduced",
+    "drift_null": "slope differs from the null's by > {N} sigma, else not reproduced",
+    "pdf": "kurtosis at e=0.5 > {N} sigma and at e=1 within 0 ± ({N} sigma + {N}) (Gaussian 0, "
+           "exponential 3); failing that, inconclusive if {N} sigma at e=0.5 > {N}, else not "
+           "reproduced",
+    "eddy": "vortex number above its null's mean and the e = 1 control by > {N} sigma each; "
+            "inconclusive if above only one, else not reproduced",
+    "lorentzian": "rms log residual of both spectrum fits <= {N}, slow weight + {N} sigma <= {N} "
+                  "for both and tau equal within {P} of their mean or {N} sigma; inconclusive "
+                  "if all else holds and each slow weight - {N} sigma <= {N}, else not "
+                  "reproduced",
+}
+_NUMBER = r"(-?\d+(?:\.\d+)?(?:e[-+]?\d+)?)"
+
+
+def read_criterion(cid, text):
+    """The numbers of a criterion in the order they appear (percentages as fractions), or
+    None if the text is not the template's rule."""
+    template = TEMPLATES[cid]
+    parts = re.split(r"(\{[NP]\})", template)
+    pattern = "".join(_NUMBER if p == "{N}" else _NUMBER + "%" if p == "{P}" else re.escape(p)
+                      for p in parts)
+    m = re.fullmatch(pattern, text)
+    if m is None:
+        return None
+    kinds = [p for p in parts if p in ("{N}", "{P}")]
+    return [float(g) / 100 if k == "{P}" else float(g) for g, k in zip(m.groups(), kinds)]
+
+
+def _verdict(rep, not_rep):
+    return REP if rep else NOT if not_rep else INC
+
+
+def oracle_exponential(n, tb):
+    d1, s1, d2, d3, s2 = n
+    dp = tb["dissipation"]["p"]
+    first, second = dp["eps_first_half"], dp["eps_second_half"]
+    d, m = abs(second - first), 0.5 * (first + second)
+    s = math.sqrt(dp["eps_first_half_err"] ** 2 + dp["eps_second_half_err"] ** 2)
+    return _verdict(d <= d1 * m and s1 * s <= d2 * m, d > d3 * m and d > s2 * s)
+
+
+def oracle_rate(n, tb):
+    s1, s2 = n
+    dp = tb["dissipation"]["p"]
+    return _verdict(dp["eps"] > s1 * dp["eps_err"], dp["eps"] <= -s2 * dp["eps_err"])
+
+
+def oracle_spectrum(n, tb):
+    target, tol1, s1, s2, tol2 = n
+    sp = tb["spectra"]["p"]
+    inside = abs(sp["slope"] - target) <= tol1 + s1 * sp["slope_err"]
+    return _verdict(inside and s2 * sp["slope_err"] <= tol2, not inside)
+
+
+def oracle_differs(null):
+    def oracle(n, tb):
+        (s,) = n
+        sp = tb["spectra"]["p"]
+        err = math.sqrt(sp["slope_err"] ** 2 + sp[f"{null}_err"] ** 2)
+        return _verdict(abs(sp["slope"] - sp[null]) > s * err, True)
+    return oracle
+
+
+def oracle_pdf(n, tb):
+    s1, s2, margin, s3, resolution = n
+    k, ke = tb["pdf"]["p"], tb["pdf"]["c"]
+    rep = (k["kurtosis_normalised"] > s1 * k["kurtosis_normalised_err"] and
+           abs(ke["kurtosis_normalised"]) <= s2 * ke["kurtosis_normalised_err"] + margin)
+    return _verdict(rep, s3 * k["kurtosis_normalised_err"] <= resolution)
+
+
+def oracle_eddy(n, tb):
+    (s,) = n
+    x, xe = tb["displacement"]["p"], tb["displacement"]["c"]
+    above_null = x["vortex_number"] - x["vortex_null_mean"] > s * x["vortex_number_err"]
+    above_control = x["vortex_number"] - xe["vortex_number"] > s * math.sqrt(
+        x["vortex_number_err"] ** 2 + xe["vortex_number_err"] ** 2)
+    return _verdict(above_null and above_control, not (above_null or above_control))
+
+
+def oracle_lorentzian(n, tb):
+    residual, s1, w1, tol, s2, s3, w2 = n
+    a, b = tb["lorentzian"]["p"], tb["lorentzian"]["c"]
+    fits = max(a["rms_log_residual"], b["rms_log_residual"]) <= residual
+    one_scale = all(r["slow_weight"] + s1 * r["slow_weight_err"] <= w1 for r in (a, b))
+    difference = abs(a["tau"] - b["tau"])
+    same = (difference <= tol * 0.5 * (a["tau"] + b["tau"]) or
+            difference <= s2 * math.sqrt(a["tau_err"] ** 2 + b["tau_err"] ** 2))
+    maybe = all(r["slow_weight"] - s3 * r["slow_weight_err"] <= w2 for r in (a, b))
+    return _verdict(fits and one_scale and same, not (fits and same and maybe))
+
+
+ORACLES = dict(exponential=oracle_exponential, rate=oracle_rate, spectrum=oracle_spectrum,
+               null=oracle_differs("null_slope"), drift_null=oracle_differs("drift_null_slope"),
+               pdf=oracle_pdf, eddy=oracle_eddy, lorentzian=oracle_lorentzian)
+
+
+def around(at, expected, h=H):
+    """(offset name, value, expected verdict) just below, at and just above `at`; expected:
+    the three verdicts."""
+    return list(zip(("below", "at", "above"), (at - h, at, at + h), expected))
+
+
+def cases(cid, t):
+    """(case name, {(table, scene, column): value}, expected verdict) around each threshold."""
+    S = t["sigmas"]
+    out = []
+    if cid == "exponential":
+        D = t["eps_drift_max"]
+
+        def halves(d, s, sign=1.0):
+            return {("dissipation", "p", "eps_first_half"): 1.0 - sign * d / 2,
+                    ("dissipation", "p", "eps_second_half"): 1.0 + sign * d / 2,
+                    ("dissipation", "p", "eps_first_half_err"): s,
+                    ("dissipation", "p", "eps_second_half_err"): 0.0}
+        for sign in (1.0, -1.0):
+            out += [(f"drift {sign:+g} {w} {D}", halves(d, D / (2 * S), sign), v)
+                    for w, d, v in around(D, (REP, REP, NOT))]
+        out += [(f"resolution {w} {D}", halves(0.0, x / S), v)
+                for w, x, v in around(D, (REP, REP, INC))]
+        out += [(f"significance {w} {2 * D}", halves(d, 2 * D / S), v)
+                for w, d, v in around(2 * D, (INC, INC, NOT))]
+    elif cid == "rate":
+        e0 = 2.0 ** -10
+        hx = S * e0 * 2.0 ** -20
+        for at, expected in ((S * e0, (INC, INC, REP)), (-S * e0, (NOT, NOT, INC))):
+            out += [(f"eps {w} {at:g}", {("dissipation", "p", "eps"): x,
+                                         ("dissipation", "p", "eps_err"): e0}, v)
+                    for w, x, v in around(at, expected, hx)]
+    elif cid == "spectrum":
+        tol = t["slope_tolerance"]
+        e = tol / (2 * S)
+        for sign in (1.0, -1.0):
+            out += [(f"distance {sign:+g} {w}", {("spectra", "p", "slope"): -2.0 + sign * x,
+                                                 ("spectra", "p", "slope_err"): e}, v)
+                    for w, x, v in around(tol + S * e, (REP, REP, NOT))]
+        out += [(f"error bar {w} {tol}", {("spectra", "p", "slope"): -2.0,
+                                          ("spectra", "p", "slope_err"): x / S}, v)
+                for w, x, v in around(tol, (REP, REP, INC))]
+        out += [("outside, wide error", {("spectra", "p", "slope"): -2.0 + 3 * tol + H,
+                                         ("spectra", "p", "slope_err"): tol / S}, NOT)]
+    elif cid in ("null", "drift_null"):
+        null = "null_slope" if cid == "null" else "drift_null_slope"
+        e = 2.0 ** -4
+        for sign in (1.0, -1.0):
+            out += [(f"difference {sign:+g} {w}",
+                     {("spectra", "p", "slope"): -2.0 + sign * x, ("spectra", "p", "slope_err"): e,
+                      ("spectra", "p", null): -2.0, ("spectra", "p", f"{null}_err"): 0.0}, v)
+                    for w, x, v in around(S * e, (NOT, NOT, REP))]
+    elif cid == "pdf":
+        M, R = t["gaussian_margin"], t["kurtosis_resolution"]
+        ee = 2.0 ** -5
+        y = S * ee + M
+
+        def pdf(k, k_err, ke):
+            return {("pdf", "p", "kurtosis_normalised"): k,
+                    ("pdf", "p", "kurtosis_normalised_err"): k_err,
+                    ("pdf", "c", "kurtosis_normalised"): ke,
+                    ("pdf", "c", "kurtosis_normalised_err"): ee}
+        out += [(f"e=0.5 kurtosis {w}", pdf(k, R / (2 * S), 0.0), v)
+                for w, k, v in around(R / 2, (NOT, NOT, REP))]
+        for sign in (1.0, -1.0):
+            out += [(f"e=1 kurtosis {sign:+g} {w}", pdf(4 * R, R / (2 * S), sign * k), v)
+                    for w, k, v in around(y, (REP, REP, NOT))]
+        out += [(f"resolution, e=0.5 Gaussian, {w}", pdf(0.0, x / S, 0.0), v)
+                for w, x, v in around(R, (NOT, NOT, INC))]
+        out += [(f"resolution, e=1 non-Gaussian, {w}", pdf(100.0, x / S, y + 1.0), v)
+                for w, x, v in around(R, (NOT, NOT, INC))]
+        out += [("reproduced with a wide error bar", pdf(100.0, (R + H) / S, 0.0), REP)]
+    elif cid == "eddy":
+        null, err = 1.5, 4.0
+
+        def eddy(n, ne):
+            return {("displacement", "p", "vortex_number"): n,
+                    ("displacement", "p", "vortex_number_err"): err,
+                    ("displacement", "p", "vortex_null_mean"): null,
+                    ("displacement", "c", "vortex_number"): ne,
+                    ("displacement", "c", "vortex_number_err"): 0.0}
+        out += [(f"null {w}", eddy(n, null - 100.0), v)
+                for w, n, v in around(null + S * err, (INC, INC, REP))]
+        out += [(f"control, above the null, {w}", eddy(100.0, 100.0 - z), v)
+                for w, z, v in around(S * err, (INC, INC, REP))]
+        out += [(f"control, at the null, {w}", eddy(null, null - z), v)
+                for w, z, v in around(S * err, (NOT, NOT, INC))]
+    elif cid == "lorentzian":
+        R, W, tol = t["lorentzian_max_residual"], t["slow_weight_max"], t["tau_tolerance"]
+        we, m = 2.0 ** -6, 128.0
+        base = {("lorentzian", s, k): v for s in ("p", "c") for k, v in (
+            ("tau", m), ("tau_err", 1.0), ("rms_log_residual", 2.0 ** -4), ("slow_weight", 0.0),
+            ("slow_weight_err", we))}
+
+        def lz(**edits):
+            return {**base, **{("lorentzian", k[-1], k[:-2]): v for k, v in edits.items()}}
+        for s in ("p", "c"):
+            out += [(f"residual {s} {w}", lz(**{f"rms_log_residual_{s}": x}), v)
+                    for w, x, v in around(R, (REP, REP, NOT))]
+            out += [(f"weight {s} + sigma {w}", lz(**{f"slow_weight_{s}": W - S * we + x}), v)
+                    for w, x, v in around(0.0, (REP, REP, INC))]
+            out += [(f"weight {s} - sigma {w}", lz(**{f"slow_weight_{s}": W + S * we + x}), v)
+                    for w, x, v in around(0.0, (INC, INC, NOT))]
+            out += [(f"weight {s} straddles, residual {w}",
+                     lz(**{f"slow_weight_{s}": W, f"rms_log_residual_{s}": x}), v)
+                    for w, x, v in around(R, (INC, INC, NOT))]
+        out += [(f"tau within {tol:.0%} {w}",
+                 lz(tau_p=m + d / 2, tau_c=m - d / 2, tau_err_p=0.0, tau_err_c=0.0), v)
+                for w, d, v in around(tol * m, (REP, REP, NOT))]
+        e = 2 * tol * m / S  # the sigma bound beyond the relative one
+        out += [(f"tau within sigma {w}",
+                 lz(tau_p=m + d / 2, tau_c=m - d / 2, tau_err_p=e, tau_err_c=0.0), v)
+                for w, d, v in around(S * e, (REP, REP, NOT))]
+        out += [("weight straddles, taus differ",
+                 lz(slow_weight_p=W, tau_p=m * (1 + 3 * tol), tau_err_p=0.0, tau_err_c=0.0),
+                 NOT)]
+    return out
+
+
+def criterion_mismatches(cid, t, exact):
+    """Cases where the row's verdict is not what its printed criterion says (or not the
+    hand-written verdict of the case)."""
+    readings = {"tight": {"paper": "p", "control": "c"}}
+    found = []
+    for name, edits, expected in cases(cid, t):
+        tb = tables(["p"], "c")
+        for (table, scene, column), value in edits.items():
+            tb[table][scene][column] = value
+        row = next(r for r in c.build_rows(readings, tb, t) if r["id"] == cid)
+        numbers = read_criterion(cid, row["reference"])
+        if numbers is None:
+            found.append(f"{cid}: criterion not the tested rule: {row['reference']!r}")
+            continue
+        said = ORACLES[cid](numbers, tb)
+        if said != row["verdict"]:
+            found.append(f"{cid} {name}: verdict {row['verdict']!r}, criterion "
+                         f"{row['reference']!r} says {said!r}")
+        if (exact or " at " not in f" {name} ") and expected != row["verdict"]:
+            found.append(f"{cid} {name}: verdict {row['verdict']!r}, expected {expected!r}")
+    return found
+
+
+@pytest.mark.parametrize("label, t, exact", THRESHOLD_SETS, ids=[s[0] for s in THRESHOLD_SETS])
+@pytest.mark.parametrize("cid", list(TEMPLATES))
+def test_every_verdict_is_its_printed_criterion(cid, label, t, exact):
+    assert cases(cid, t), cid
+    assert criterion_mismatches(cid, t, exact) == []
+
+
+def test_the_criterion_check_sees_a_margin_the_text_does_not_state(monkeypatch):
+    """As the PDF verdict was: a Gaussian margin of 0.1 whatever config says."""
+    honest = c.verdict_non_gaussian
+    monkeypatch.setattr(c, "verdict_non_gaussian",
+                        lambda k, ke_, k_el, k_el_err, s, margin, res: honest(
+                            k, ke_, k_el, k_el_err, s, 0.1, res))
+    assert criterion_mismatches("pdf", OTHER, False)  # config: gaussian_margin 0
+    # ... and a criterion that does not print the margin is not the rule the verdict applies.
+    monkeypatch.setattr(c, "verdict_non_gaussian", honest)
+    monkeypatch.setattr(c, "criterion_non_gaussian", lambda p, e, s, *_: (
+        f"kurtosis at {p} > {s:g} sigma and at {e} within 0 ± ({s:g} sigma + 0) (Gaussian 0, "
+        f"exponential 3); failing that, inconclusive if {s:g} sigma at {p} > 0.5, else not "
+        f"reproduced"))
+    assert criterion_mismatches("pdf", c.DEFAULT_THRESHOLDS, False)
+
+
+def test_thresholds_are_the_schemas_and_each_is_documented():
+    schema = yaml.safe_load((ROOT / "workflow/schemas/config.schema.yaml").read_text())
+    claims = schema["properties"]["claims"]["properties"]
+    assert {k: v["default"] for k, v in claims.items()} == c.DEFAULT_THRESHOLDS
+    assert all(v.get("description") for v in claims.values())
+    readme = (ROOT / "config/README.md").read_text().split("## `claims`", 1)[1].split("\n## ")[0]
+    for key, value in c.DEFAULT_THRESHOLDS.items():
+        assert f"| `{key}` | {value} |" in readme, key
+    # A caller's keys override the defaults; an unknown key is refused, not ignored.
+    assert c.thresholds_of(dict(sigmas=3.0))["sigmas"] == 3.0
+    with pytest.raises(KeyError, match="gausian_margin"):
+        c.thresholds_of(dict(gausian_margin=0.1))
+
+
+def test_the_verdict_functions_have_no_thresholds_of_their_own():
+    for name in dir(c):
+        if name.startswith("verdict_"):
+            parameters = inspect.signature(getattr(c, name)).parameters.values()
+            assert all(p.default is inspect.Parameter.empty for p in parameters), name
 
 
 # ----------------------------------------------------------------------------- the manuscript

@@ -1,6 +1,7 @@
 """Verdicts on the claims of Taguchi & Takayasu (1995): numbers in, verdict out.
 
-Pure functions, no I/O: every threshold is an argument (the pipeline passes config `claims:`).
+Pure functions, no I/O: every threshold is an argument (the pipeline passes config `claims:`)
+and is printed in the row's criterion, with the rule for each verdict.
 A claim is "reproduced" when the numbers say what the paper says, "not reproduced" when they
 say otherwise beyond the error bars, and "inconclusive" when the error bars cannot tell.
 `build_rows` turns the analysis tables (one dict per scene) into the rows of
@@ -13,6 +14,7 @@ import math
 
 REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE = "reproduced", "not reproduced", "inconclusive"
 VERDICTS = (REPRODUCED, NOT_REPRODUCED, INCONCLUSIVE)
+SLOPE_TARGET = -2.0  # the paper's claim: E~ ~ 1/f^2
 
 
 def _ok(*values) -> bool:
@@ -24,14 +26,45 @@ def combined(*errors) -> float:
     return math.sqrt(sum(e * e for e in errors))
 
 
+# ----------------------------------------------------------------------------- thresholds
+# config `claims:` keys and their defaults: the schema's (workflow/schemas/config.schema.yaml),
+# which tests/test_claims.py checks them against. The pipeline passes the whole section;
+# `build_rows` fills a key a caller leaves out from here and refuses a key it does not know.
+DEFAULT_THRESHOLDS = dict(sigmas=2.0, eps_drift_max=0.2, slope_tolerance=0.3,
+                          tau_tolerance=0.2, slow_weight_max=0.1, gaussian_margin=0.1,
+                          kurtosis_resolution=0.5, lorentzian_max_residual=0.35)
+
+
+def thresholds_of(thresholds) -> dict:
+    """config `claims:` with the schema's defaults for the keys it does not set."""
+    unknown = sorted(set(thresholds) - set(DEFAULT_THRESHOLDS))
+    if unknown:
+        raise KeyError(f"claims: unknown threshold(s) {', '.join(unknown)}; known: "
+                       f"{', '.join(DEFAULT_THRESHOLDS)}")
+    return {**DEFAULT_THRESHOLDS, **thresholds}
+
+
+def _sig(sigmas) -> str:
+    return f"{sigmas:g} sigma"
+
+
+def _pct(fraction) -> str:
+    """A relative threshold in percent, every digit of the config value kept (0.125 -> 12.5%)."""
+    return f"{100 * fraction:g}%"
+
+
 # ----------------------------------------------------------------------------- verdicts
+# Each verdict_<claim> has a criterion_<claim>: the row's printed criterion, which states
+# every threshold and branch of the verdict (tests/test_claims.py reads the rule back from
+# that text and checks the verdict at and around every threshold). Missing or non-finite
+# numbers are inconclusive.
 def verdict_single_exponential(first, first_err, second, second_err, sigmas, drift_max):
     """E decays exponentially, i.e. with one rate: eps of the first and second half of the
     observation (mean and standard error over seeds) are compared.
 
-    d = second - first, s = combined error, m = mean of the halves.
-    - |d| > sigmas s and |d| > drift_max m: the rate drifts more than allowed -> not reproduced.
-    - |d| <= drift_max m (drift absent or small), and the resolution sigmas s <= drift_max m
+    d = |second - first|, s = combined error, m = mean of the halves (m <= 0: inconclusive).
+    - d > sigmas s and d > drift_max m: the rate drifts more than allowed -> not reproduced.
+    - d <= drift_max m (drift absent or small), and the resolution sigmas s <= drift_max m
       (the data could have seen a drift of that size) -> reproduced.
     - otherwise (error bars wider than the allowed drift) -> inconclusive.
     """
@@ -47,26 +80,45 @@ def verdict_single_exponential(first, first_err, second, second_err, sigmas, dri
     return INCONCLUSIVE
 
 
+def criterion_single_exponential(sigmas, drift_max) -> str:
+    d, s = _pct(drift_max), _sig(sigmas)
+    return (f"eps of the two halves differ by <= {d} of their mean, with {s} <= {d}; "
+            f"not reproduced if by > {d} and > {s}, else inconclusive")
+
+
 def verdict_positive_rate(eps, eps_err, sigmas):
-    """A mean dissipation rate eps > 0 exists: eps above zero by > sigmas errors."""
+    """A mean dissipation rate eps > 0 exists: eps above zero by > sigmas errors; not
+    reproduced when eps + sigmas errors <= 0 (an elastic run: 0 +- 0); else inconclusive."""
     if not _ok(eps, eps_err):
         return INCONCLUSIVE
     if eps > sigmas * eps_err:
         return REPRODUCED
-    if eps + sigmas * eps_err < 0 or (eps_err == 0 and eps <= 0):
+    if eps + sigmas * eps_err <= 0:
         return NOT_REPRODUCED
     return INCONCLUSIVE
 
 
+def criterion_positive_rate(sigmas) -> str:
+    s = _sig(sigmas)
+    return f"eps > {s}; not reproduced if eps <= -{s}, else inconclusive"
+
+
 def verdict_slope(slope, slope_err, target, tolerance, sigmas):
-    """Spectral exponent close to `target`: |slope - target| within tolerance plus error;
-    reproduced only if the error bar itself is narrower than the tolerance."""
+    """Spectral exponent close to `target`: |slope - target| within tolerance plus sigmas
+    errors, else not reproduced; within it, reproduced only if the error bar itself (sigmas
+    errors) is no wider than the tolerance, else inconclusive."""
     if not _ok(slope, slope_err):
         return INCONCLUSIVE
     distance = abs(slope - target)
     if distance <= tolerance + sigmas * slope_err:
         return REPRODUCED if sigmas * slope_err <= tolerance else INCONCLUSIVE
     return NOT_REPRODUCED
+
+
+def criterion_slope(target, tolerance, sigmas) -> str:
+    s = _sig(sigmas)
+    return (f"slope within {target:g} ± ({tolerance:g} + {s}) and {s} <= {tolerance:g}; "
+            f"not reproduced if outside, else inconclusive")
 
 
 def verdict_differs(a, a_err, b, b_err, sigmas):
@@ -77,10 +129,14 @@ def verdict_differs(a, a_err, b, b_err, sigmas):
     return REPRODUCED if abs(a - b) > sigmas * combined(a_err, b_err) else NOT_REPRODUCED
 
 
+def criterion_differs(sigmas) -> str:
+    return f"slope differs from the null's by > {_sig(sigmas)}, else not reproduced"
+
+
 def verdict_non_gaussian(k_inelastic, k_inelastic_err, k_elastic, k_elastic_err, sigmas,
-                         gaussian_margin=0.1, resolution=0.5):
-    """Non-Gaussian in the inelastic run (excess kurtosis > 0 by > sigmas errors), Gaussian in
-    the elastic control (|kurtosis| within sigmas errors + `gaussian_margin`). If not both:
+                         gaussian_margin, resolution):
+    """Non-Gaussian in the inelastic run (excess kurtosis > sigmas errors), Gaussian in the
+    elastic control (|kurtosis| <= sigmas errors + `gaussian_margin`). If not both:
     inconclusive when the inelastic error bar (sigmas errors) is wider than `resolution`, else
     not reproduced."""
     if not _ok(k_inelastic, k_inelastic_err, k_elastic, k_elastic_err):
@@ -92,6 +148,13 @@ def verdict_non_gaussian(k_inelastic, k_inelastic_err, k_elastic, k_elastic_err,
     if k_inelastic_err * sigmas > resolution:
         return INCONCLUSIVE
     return NOT_REPRODUCED
+
+
+def criterion_non_gaussian(inelastic, elastic, sigmas, gaussian_margin, resolution) -> str:
+    s = _sig(sigmas)
+    return (f"kurtosis at {inelastic} > {s} and at {elastic} within 0 ± ({s} + "
+            f"{gaussian_margin:g}) (Gaussian 0, exponential 3); failing that, inconclusive if "
+            f"{s} at {inelastic} > {resolution:g}, else not reproduced")
 
 
 def verdict_eddies(number_inelastic, err_inelastic, number_elastic, err_elastic, null_mean,
@@ -111,6 +174,11 @@ def verdict_eddies(number_inelastic, err_inelastic, number_elastic, err_elastic,
     return NOT_REPRODUCED
 
 
+def criterion_eddies(elastic, sigmas) -> str:
+    return (f"vortex number above its null's mean and the {elastic} control by > "
+            f"{_sig(sigmas)} each; inconclusive if above only one, else not reproduced")
+
+
 def _single_timescale(weight, weight_err, weight_max, sigmas):
     """True / False / None (cannot tell): slow-component weight below weight_max."""
     if weight + sigmas * weight_err <= weight_max:
@@ -122,16 +190,17 @@ def _single_timescale(weight, weight_err, weight_max, sigmas):
 
 def verdict_lorentzian(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weight_a,
                        weight_err_a, weight_b, weight_err_b, tolerance, sigmas,
-                       max_residual=0.35, weight_max=0.1):
+                       max_residual, weight_max):
     """Single-disk spectra Lorentzian and indistinguishable for the inelastic run (a) and its
     elastic control (b).
 
     Lorentzian = one exponential decay of the autocorrelation: both spectrum fits good (rms
     log residual <= max_residual) and the slow weight of a two-exponential fit of C(t)
-    <= weight_max for both (within sigmas errors). Indistinguishable: the Lorentzian times
-    agree within `tolerance` (relative) or within sigmas errors. Not reproduced when a fit is
-    bad, a slow component is clearly there, or the times clearly differ; inconclusive when the
-    slow weight's error bar straddles weight_max.
+    + sigmas errors <= weight_max for both. Indistinguishable: the Lorentzian times
+    agree within `tolerance` (relative to their mean) or within sigmas errors. Not reproduced
+    when a fit is bad, a slow component is clearly there (weight - sigmas errors >
+    weight_max), or the times differ; inconclusive when a slow weight's error bar straddles
+    weight_max and all else holds.
     """
     if not _ok(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weight_a, weight_err_a,
                weight_b, weight_err_b):
@@ -148,6 +217,14 @@ def verdict_lorentzian(tau_a, err_a, tau_b, err_b, residual_a, residual_b, weigh
     if not same:
         return NOT_REPRODUCED
     return REPRODUCED if None not in single else INCONCLUSIVE
+
+
+def criterion_lorentzian(tolerance, sigmas, max_residual, weight_max) -> str:
+    s, w = _sig(sigmas), f"{weight_max:g}"
+    return (f"rms log residual of both spectrum fits <= {max_residual:g}, slow weight + {s} "
+            f"<= {w} for both and tau equal within {_pct(tolerance)} of their mean or {s}; "
+            f"inconclusive if all else holds and each slow weight - {s} <= {w}, else not "
+            f"reproduced")
 
 
 # ----------------------------------------------------------------------------- the table
@@ -209,7 +286,7 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
         f"{int(dp['seeds'])} seeds): drift {drift / dp['eps']:+.0%} ± {drift_err / dp['eps']:.0%}"
         f"; min R^2 of log E vs n_col {dp['r_squared_min']:.4f}",
         drift / dp["eps"], drift_err / dp["eps"],
-        f"relative drift between halves <= {t['eps_drift_max']:.0%}, resolved at {sig:g} sigma",
+        criterion_single_exponential(sig, t["eps_drift_max"]),
         verdict_single_exponential(dp["eps_first_half"], dp["eps_first_half_err"],
                                    dp["eps_second_half"], dp["eps_second_half_err"], sig,
                                    t["eps_drift_max"]))
@@ -217,20 +294,20 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
         f"eps = {fmt(dp['eps'], dp['eps_err'], 4)} per collision; dilute limit "
         + ("(two-temperature theory of rough disks)" if dp.get("kappa", 0) > 0 else
            "(1-e^2)/(2N)") + f" = {dp['eps_dilute_limit']:.4g}",
-        dp["eps"], dp["eps_err"], f"eps > {sig:g} sigma",
+        dp["eps"], dp["eps_err"], criterion_positive_rate(sig),
         verdict_positive_rate(dp["eps"], dp["eps_err"], sig))
     sp = s[paper]
     add("spectrum", "spectrum of E~ ~ 1/f^2 (Fig. 4)", reading, paper,
         f"slope {fmt(sp['slope'], sp['slope_err'])}; shuffled-increment null "
         f"{fmt(sp['null_slope'], sp['null_slope_err'])}; drift-aware null "
         f"{fmt(sp['drift_null_slope'], sp['drift_null_slope_err'])}",
-        sp["slope"], sp["slope_err"], f"-2 ± {t['slope_tolerance']}",
-        verdict_slope(sp["slope"], sp["slope_err"], -2.0, t["slope_tolerance"], sig))
+        sp["slope"], sp["slope_err"], criterion_slope(SLOPE_TARGET, t["slope_tolerance"], sig),
+        verdict_slope(sp["slope"], sp["slope_err"], SLOPE_TARGET, t["slope_tolerance"], sig))
     add("null", "1/f^2 is more than a random walk of independent losses (shuffled null)",
         reading, paper, f"slope {fmt(sp['slope'], sp['slope_err'])} vs null "
         f"{fmt(sp['null_slope'], sp['null_slope_err'])}",
         sp["slope"] - sp["null_slope"], combined(sp["slope_err"], sp["null_slope_err"]),
-        f"differs from null by > {sig:g} sigma",
+        criterion_differs(sig),
         verdict_differs(sp["slope"], sp["slope_err"], sp["null_slope"], sp["null_slope_err"],
                         sig))
     add("drift_null", "1/f^2 is more than drift of eps plus a random walk (drift-aware null)",
@@ -239,7 +316,7 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
         f"{fmt(sp['drift_null_slope'], sp['drift_null_slope_err'])}",
         sp["slope"] - sp["drift_null_slope"],
         combined(sp["slope_err"], sp["drift_null_slope_err"]),
-        f"differs from null by > {sig:g} sigma",
+        criterion_differs(sig),
         verdict_differs(sp["slope"], sp["slope_err"], sp["drift_null_slope"],
                         sp["drift_null_slope_err"], sig))
     if paper in p and control in p:
@@ -252,9 +329,11 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
             f"{fmt(pp['kurtosis_pooled'], pp['kurtosis_pooled_err'])} vs "
             f"{fmt(pc['kurtosis_pooled'], pc['kurtosis_pooled_err'])}",
             pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
-            f"{ep_} > 0 and {ec_} consistent with 0 (Gaussian 0, exponential 3)",
+            criterion_non_gaussian(ep_, ec_, sig, t["gaussian_margin"],
+                                   t["kurtosis_resolution"]),
             verdict_non_gaussian(pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
-                                 pc["kurtosis_normalised"], pc["kurtosis_normalised_err"], sig))
+                                 pc["kurtosis_normalised"], pc["kurtosis_normalised_err"], sig,
+                                 t["gaussian_margin"], t["kurtosis_resolution"]))
     if paper in x and control in x:
         xp, xc = x[paper], x[control]
         lag = int(xp["lag_snapshots"])
@@ -270,7 +349,7 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
             f"{fmt(xp['coherence_ratio'], xp['coherence_ratio_err'])} vs "
             f"{fmt(xc['coherence_ratio'], xc['coherence_ratio_err'])}",
             xp["vortex_number"], xp["vortex_number_err"],
-            f"vortex number above its null and the {ec} control by > {sig:g} sigma",
+            criterion_eddies(ec, sig),
             verdict_eddies(xp["vortex_number"], xp["vortex_number_err"], xc["vortex_number"],
                            xc["vortex_number_err"], xp["vortex_null_mean"], sig))
     if paper in lz and control in lz:
@@ -285,13 +364,13 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
             f"{_identified(lp)}) vs {fmt(lc['slow_weight'], lc['slow_weight_err'], 2)}"
             f"{_identified(lc, ' (', ')')}",
             lp["tau"] - lc["tau"], combined(lp["tau_err"], lc["tau_err"]),
-            f"one time scale (slow weight <= {t['slow_weight_max']:g}) and tau equal within "
-            f"{t['tau_tolerance']:.0%} or {sig:g} sigma",
+            criterion_lorentzian(t["tau_tolerance"], sig, t["lorentzian_max_residual"],
+                                 t["slow_weight_max"]),
             verdict_lorentzian(lp["tau"], lp["tau_err"], lc["tau"], lc["tau_err"],
                                lp["rms_log_residual"], lc["rms_log_residual"],
                                lp["slow_weight"], lp["slow_weight_err"], lc["slow_weight"],
                                lc["slow_weight_err"], t["tau_tolerance"], sig,
-                               weight_max=t["slow_weight_max"]))
+                               t["lorentzian_max_residual"], t["slow_weight_max"]))
     return rows
 
 
@@ -301,9 +380,12 @@ def build_rows(readings, tables, thresholds):
     same observation).
 
     readings: {reading: {paper, control[, stationary]}}; tables: {"dissipation", "spectra",
-    "pdf", "displacement", "lorentzian"} -> {scene: row dict}; thresholds: config `claims:`.
-    Row keys: id, claim, reading, scenes, measured, value, error, reference, verdict.
+    "pdf", "displacement", "lorentzian"} -> {scene: row dict}; thresholds: config `claims:`
+    (keys it leaves out: DEFAULT_THRESHOLDS, the schema's defaults).
+    Row keys: id, claim, reading, scenes, measured, value, error, reference (the criterion:
+    every threshold of the verdict), verdict.
     """
+    thresholds = thresholds_of(thresholds)
     rows = []
     for reading, pair in readings.items():
         rows += _rows_for(reading, pair["paper"], pair["control"], tables, thresholds)
