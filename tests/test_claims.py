@@ -529,3 +529,15 @@ def test_a_slow_weight_the_fits_do_not_pin_down_is_called_poorly_identified():
     assert _identified(dict(row, slow_weight_identified=True)) == ""
     # No slow component at all (weight 0 on its bound) is not a poorly identified one.
     assert _identified(dict(row, slow_weight=0.0)) == ""
+
+
+def test_the_rate_is_compared_with_the_dilute_limit_per_disk_disk_collision():
+    """With count_walls, n_col counts wall hits too: eps per event is converted before it is
+    set beside the dilute limit, which is per disk-disk collision."""
+    from edmd.pipeline.claims import _rate_text
+
+    row = dict(eps=0.004, eps_err=0.0001, wall_hits_per_collision=0.25)
+    assert _rate_text(dict(row, count_walls=False)) == "eps = 0.004 ± 0.0001 per disk-disk collision"
+    text = _rate_text(dict(row, count_walls=True))
+    assert "0.004 ± 0.0001 per event of n_col" in text
+    assert text.endswith("0.005 ± 0.00013 per disk-disk collision")

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
+import errno
 import json
 import math
 import os
@@ -130,7 +131,7 @@ def cmd_simulate(args) -> int:
         return 2
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     from edmd.sim.engine import SimulationError
-    from edmd.sim.runfile import CheckpointError
+    from edmd.sim.runfile import CheckpointError, WriteError
     from edmd.sim.output_files import OutputError, exit_on_sigterm
     from edmd.sim.runner import simulate
 
@@ -145,6 +146,13 @@ def cmd_simulate(args) -> int:
     except KeyboardInterrupt:
         print(f"\nedmd simulate: interrupted; {_resume_hint(checkpoint)}", file=sys.stderr)
         return 130
+    except WriteError as err:  # the run file could not be written; no part of it is left
+        remedy = ("free space and run the same command again"
+                  if err.errno in (errno.ENOSPC, errno.EDQUOT)
+                  else "run the same command again once the disk can be written")
+        print(f"edmd simulate: error: {err}; {remedy} ({_resume_hint(checkpoint, True)})",
+              file=sys.stderr)
+        return 1
     except OSError as err:  # e.g. a full disk while writing the result or a checkpoint
         where = f" {err.filename}" if err.filename else ""
         print(f"edmd simulate: error: cannot write{where}: {err.strerror or err}; "
@@ -156,9 +164,11 @@ def cmd_simulate(args) -> int:
     return 0
 
 
-def _resume_hint(checkpoint) -> str:
+def _resume_hint(checkpoint, short=False) -> str:
     if os.path.exists(checkpoint):
-        return f"the same command resumes from the checkpoint {checkpoint}"
+        return f"{'it' if short else 'the same command'} resumes from the checkpoint {checkpoint}"
+    if short:
+        return "no checkpoint: it starts afresh"
     return "no result was written (no checkpoint yet: the same command starts afresh)"
 
 

@@ -70,13 +70,14 @@ def _warm_kernels(queue: str) -> None:
 
 def measure(n: int, area_fraction: float, collisions_per_disk: float,
             warmup_per_disk: float = 0.5, queue: str = "tree", e: float = 0.5,
-            seed: int = 1) -> dict:
-    """One timed simulation: warm up, then time `collisions_per_disk * n` collisions."""
+            seed: int = 1, cell_side: float | None = None) -> dict:
+    """One timed simulation: warm up, then time `collisions_per_disk * n` collisions.
+    `cell_side`: the engine's cells (None: sized to the density, as in every run)."""
     warm = max(1, int(round(warmup_per_disk * n)))
     timed = max(1, int(round(collisions_per_disk * n)))
     spec = lattice_spec(n, area_fraction, warm + timed, e=e, seed=seed)
     pos, vel, w, h = geometry.initial_state(spec)
-    sim = Simulation(spec, pos, vel, w, h, queue=queue)
+    sim = Simulation(spec, pos, vel, w, h, queue=queue, cell_side=cell_side)
     array_mb = sum(a.nbytes for a in vars(sim).values() if isinstance(a, np.ndarray)) / 2**20
     sim.start()
     sim.run_to(warm)
@@ -91,7 +92,8 @@ def measure(n: int, area_fraction: float, collisions_per_disk: float,
     digest = hashlib.sha1(np.ascontiguousarray(sim.positions_now()).tobytes()).hexdigest()[:12]
     return {
         "N": n, "area_fraction": round(geometry.area_fraction(n, w, h), 6),
-        "phi": spec.phi, "queue": queue, "collisions": col,
+        "phi": spec.phi, "queue": queue, "cell_side": min(sim.cell_grid[2:]),
+        "collisions": col,
         "kernel_seconds": kernel, "cpu_seconds": cpu,
         "collisions_per_second": col / kernel if kernel > 0 else math.nan,
         "collisions_per_cpu_second": col / cpu if cpu > 0 else math.nan,

@@ -228,6 +228,19 @@ def criterion_lorentzian(tolerance, sigmas, max_residual, weight_max) -> str:
 
 
 # ----------------------------------------------------------------------------- the table
+def _rate_text(row) -> str:
+    """eps as measured, and per disk-disk collision (the dilute limit's unit): with
+    count_walls, n_col counts wall hits too, and eps per disk-disk collision is
+    eps (1 + wall hits per disk-disk collision)."""
+    eps = fmt(row["eps"], row["eps_err"], 4)
+    if row.get("count_walls") is not True:
+        return f"eps = {eps} per disk-disk collision"
+    per_collision = 1.0 + row["wall_hits_per_collision"]
+    return (f"eps = {eps} per event of n_col (disk-disk collisions and wall hits), "
+            f"{fmt(row['eps'] * per_collision, row['eps_err'] * per_collision, 4)} per "
+            "disk-disk collision")
+
+
 def _identified(row, before="; ", after="") -> str:
     """What the measured text says of a slow weight > 0 that the runs' fits do not pin down
     (analysis.lorentzian: `slow_weight_identified`)."""
@@ -291,9 +304,9 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
                                    dp["eps_second_half"], dp["eps_second_half_err"], sig,
                                    t["eps_drift_max"]))
     add("rate", "a mean dissipation rate eps > 0", reading, paper,
-        f"eps = {fmt(dp['eps'], dp['eps_err'], 4)} per collision; dilute limit "
+        _rate_text(dp) + "; dilute limit "
         + ("(two-temperature theory of rough disks)" if dp.get("kappa", 0) > 0 else
-           "(1-e^2)/(2N)") + f" = {dp['eps_dilute_limit']:.4g}",
+           "(1-e^2)/(2N)") + f" = {dp['eps_dilute_limit']:.4g} per disk-disk collision",
         dp["eps"], dp["eps_err"], criterion_positive_rate(sig),
         verdict_positive_rate(dp["eps"], dp["eps_err"], sig))
     sp = s[paper]
@@ -400,7 +413,8 @@ def build_rows(readings, tables, thresholds):
     return rows
 
 
-SCENE_COLUMNS = ("geometry", "phi", "e", "r", "n_disks", "seeds", "transient", "collisions")
+SCENE_COLUMNS = ("geometry", "phi", "e", "r", "n_disks", "seeds", "transient", "collisions",
+                 "count_walls")
 
 
 def markdown(rows, scenes=None) -> str:

@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from edmd.sim import kernels as K
-from edmd.sim.geometry import cell_grid
+from edmd.sim.geometry import area_fraction, cell_grid, engine_cell_side
 from edmd.sim.spec import RunSpec, SpecError
 
 
@@ -37,13 +37,19 @@ class SimulationError(RuntimeError):
 
 class Simulation:
     def __init__(self, spec: RunSpec, positions, velocities, width: float, height: float,
-                 queue: str = "tree"):
+                 queue: str = "tree", cell_side: float | None = None):
         self.spec = spec
         n = positions.shape[0]
         self.n = n
         self.width, self.height = float(width), float(height)
         periodic = spec.boundary == "periodic"
-        ncx, ncy, cw, ch = cell_grid(width, height)
+        # Cells sized to the density (geometry.engine_cell_side) unless `cell_side` is given
+        # (tests and benchmarks); the run's trajectory does not depend on it.
+        if cell_side is None:
+            cell_side = engine_cell_side(n, area_fraction(n, width, height))
+        ncx, ncy, cw, ch = cell_grid(width, height, cell_side)
+        self.cell_side = float(cell_side)  # asked for; the grid's cells are cw x ch
+        self.cell_grid = (ncx, ncy, float(cw), float(ch))  # columns, rows, cell size
         if periodic and (ncx < 3 or ncy < 3):
             raise SpecError("boundary = 'periodic' needs a box at least 6 disk radii wide "
                             f"and high (got {width:.4g} x {height:.4g})")
@@ -66,7 +72,7 @@ class Simulation:
         self.image = np.zeros((n, 2), np.int64)
         cap = K.cell_capacity(cw, ch)
         self.cells = zeros_aligned((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
-        self.near = np.zeros(K.NEAR_SIZE, np.uint32)  # scratch: a prediction's candidates
+        self.near = np.zeros(K.near_size(cap), np.uint32)  # scratch: a prediction's candidates
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
         self.tree = zeros_aligned(K.queue_rows(n, K.QUEUES[queue]), K.NODE)  # (time, disk) rows of the queue

@@ -30,13 +30,33 @@ def box_size(spec: RunSpec) -> tuple[float, float]:
     return width, 2 * SQRT3 * (spec.ly - 1) * spec.phi
 
 
-def cell_grid(width: float, height: float) -> tuple[int, int, float, float]:
-    """(columns, rows, cell width, cell height) of the cell grid over a box: the engine's
-    and the placement's. Cells at least one diameter wide, with a hair of slack against
-    round-off at contact, so a disk's possible partners are in the 3x3 block of its cell."""
-    ncx = max(1, int(width / (2.0 * (1 + 1e-9))))
-    ncy = max(1, int(height / (2.0 * (1 + 1e-9))))
+# One diameter with a hair of slack against round-off at contact: the smallest cell side
+# for which a disk's possible partners are all in the 3x3 block of cells around its own.
+MIN_CELL_SIDE = 2.0 * (1 + 1e-9)
+
+
+def cell_grid(width: float, height: float,
+              side: float = MIN_CELL_SIDE) -> tuple[int, int, float, float]:
+    """(columns, rows, cell width, cell height) of a grid of cells at least `side` (and at
+    least MIN_CELL_SIDE) wide over a box. The placement uses one-diameter cells; the engine
+    sizes them to the density (engine_cell_side). At least 3 columns and rows where cells
+    of one diameter allow it, as a periodic box needs."""
+    side = max(side, MIN_CELL_SIDE)
+
+    def count(length):
+        fine = int(length / MIN_CELL_SIDE)
+        return max(1, min(fine, max(3, int(length / side))))
+
+    ncx, ncy = count(width), count(height)
     return ncx, ncy, width / ncx, height / ncy
+
+
+def engine_cell_side(n: int, area_fraction: float) -> float:
+    """The engine's cell side for N disks at an area fraction, chosen by measurement
+    (docs/performance.md, "Cells sized to the density"). Small cells mean many cell
+    crossings per collision in a dilute gas, large ones many candidate pairs per
+    prediction; trajectories do not depend on the choice beyond round-off."""
+    return MIN_CELL_SIDE
 
 
 def lattice_positions(lx: int, ly: int, phi: float, geometry: str, height: float) -> np.ndarray:

@@ -49,21 +49,28 @@ NO_PROGRESS = 4  # many events but no step (e.g. a single disk with count_walls 
 CELL_FULL = 5  # more disk centres in one cell than it can hold: the disks overlap
 
 # Cell grid: row c of the int32 array `cells` is [count, member, ..., member], with room
-# for cell_capacity(...) members. A prediction copies the 3x3 block's rows whole into the
-# scratch list `near` and advances by each count, so no branch depends on how many disks a
+# for cell_capacity(...) members. A prediction copies the 3x3 block's rows into the
+# scratch list `near` (of near_size(capacity)) and advances by each count; in the usual
+# one-diameter cells the rows are copied whole, so no branch depends on how many disks a
 # cell holds (with linked lists every cell's loop exit was a coin flip the CPU
 # mispredicted; gathering made N = 256 12% faster).
-MAX_CELL_CAP = 7
-NEAR_SIZE = 9 * MAX_CELL_CAP  # the ninth row copy may write a whole row past the last member
-
-
 def cell_capacity(cw, ch):
-    """Most non-overlapping disk centres a cw x ch cell can hold (cells are 2a to 4a wide).
-    Cells narrower than 2 sqrt(2) a: 4 (of 5 points in a square of side s two are within
-    s / sqrt(2), by pigeonhole on its quarters), the usual case, and a short row keeps the
-    grid small at large N. Otherwise the centres' region, cut to under 2a by walls in boxes
-    below 4a, holds at most (w + 2a)(h + 2a) / (pi a^2) < 8 disks."""
-    return 4 if max(cw, ch) < 2.8 else MAX_CELL_CAP
+    """Most non-overlapping disk centres a cw x ch cell can hold, with a margin for
+    round-off at contact. Two centres in a square of side below sqrt(2) a are closer than
+    2a, so a grid of such squares over the cell bounds the count (4 in cells narrower than
+    2 sqrt(2) a, the usual case, and a short row keeps the grid small at large N); in large
+    cells the disks' area is the tighter bound: they lie in the cell grown by a on each
+    side, so count < (cw + 2a)(ch + 2a) / (pi a^2)."""
+    square = math.sqrt(2.0) * (1.0 - 1e-6)
+    squares = (int(cw / square) + 1) * (int(ch / square) + 1)
+    area = int((cw + 2.0 + 1e-6) * (ch + 2.0 + 1e-6) / math.pi)
+    return min(squares, area)
+
+
+def near_size(capacity):
+    """Length of `near`: the 3x3 block's members; one-diameter cells (capacity 4) copy
+    whole rows, and the ninth copy may write a whole row past the last member."""
+    return 9 * capacity
 
 
 # Memory layout: array-of-structs records, one cache line per disk. Predicting a disk reads
@@ -308,18 +315,19 @@ def pair_time(dx, dy, dvx, dvy):
 def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, kind, partner):
     """Earliest collision with the members of the 3x3 block around cell (cx, cy), no
     periodic image involved (cells beyond a wall are skipped). The members are first
-    gathered into `near`, each cell's row copied whole and the fill advanced by its count,
-    so the only data-dependent loop exit is the last one."""
+    gathered into `near` (in one-diameter cells each row copied whole and the fill advanced
+    by its count, so the only data-dependent loop exit is the last one)."""
     nb = 0
     cap = cells.shape[1] - 1
     for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
         for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
             row = ky * ncx + kx
-            if cap == 4:  # the usual grid: a fixed-length copy the compiler unrolls
-                for s in range(4):
-                    near[nb + s] = cells[row, 1 + s]
-            else:
-                for s in range(cap):
+            # The first 4 slots as a fixed-length copy the compiler unrolls (all of a
+            # one-diameter cell's row); larger cells copy their further members after.
+            for s in range(4):
+                near[nb + s] = cells[row, 1 + s]
+            if cap > 4:
+                for s in range(4, cells[row, 0]):
                     near[nb + s] = cells[row, 1 + s]
             nb += cells[row, 0]
     if d.shape[0] >= PREFETCH_FROM_N:

@@ -5,15 +5,25 @@ checksum (a damaged chunk fails to read), the file's own structure uses the chec
 metadata of HDF5 1.10 (libver v110), and the attributes, which neither covers when they
 live in a heap, carry a SHA-256 digest checked on open. A damaged file raises one error
 naming it and the command that regenerates it.
+
+Nothing written is left half done: a file is written to `<file>.part` and renamed into place.
+HDF5 does its I/O through `_Sink`, which never reports a failed write to HDF5 (HDF5 2.0
+crashes when a write fails: tracebacks from its objects, then a segmentation fault when the
+file is closed); a full disk ends the write with one WriteError naming the file, and the
+`.part` is removed.
 """
 
 from __future__ import annotations
 
+import contextvars
+import errno
 import functools
 import hashlib
 import json
 import os
+import signal
 import subprocess
+import threading
 from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -21,7 +31,8 @@ from pathlib import Path
 import numpy as np
 
 from edmd import __version__
-from edmd.sim.spec import RunSpec
+from edmd.sim.output_files import OutputError, refuse_special, special_kind
+from edmd.sim.spec import RunSpec, memory_limit
 
 
 class RunFileError(OSError):
@@ -32,18 +43,185 @@ class CheckpointError(OSError):
     """A checkpoint is damaged or belongs to another run; it is left in place."""
 
 
+class RunFileTooLarge(RunFileError):
+    """A run file is sound but its datasets do not fit into this machine's memory."""
+
+
+class WriteError(OSError):
+    """A run file or checkpoint could not be written (a full disk, an I/O error); no part
+    of it is left. `errno` is that of the failed write; the message is one line."""
+
+    def __str__(self):
+        return self.args[0]
+
+
+def write_error(path, what: str, err: OSError) -> WriteError:
+    """One line: '<path>: no space left on device while writing the run file'."""
+    if err.errno == errno.ENOSPC:
+        reason = "no space left on device"
+    elif err.strerror:
+        reason = err.strerror[:1].lower() + err.strerror[1:]
+    else:
+        reason = _short(err)
+    error = WriteError(f"{path}: {reason} while writing the {what}")
+    error.errno, error.filename = err.errno, os.fspath(path)
+    return error
+
+
 # HDF5 1.10 object headers, B-trees and heaps carry checksums of their own (1.8 ones do not).
 LIBVER = ("v110", "latest")
 DIGEST_ATTR = "attrs_sha256"
 
 
+SLAB_BYTES = 64 * 2**20  # a large dataset is written in slabs of about this size
+
+
 def write_dataset(group, name: str, data):
     """The one way a dataset is written: chunked with a Fletcher-32 checksum per chunk, so
-    a damaged chunk raises OSError when read. An empty array has no chunk (and no data)."""
+    a damaged chunk raises OSError when read. An empty array has no chunk (and no data).
+    A large one is written in slabs of whole chunks; between two, a failed write of the
+    file (a full disk) or a Ctrl-C stops the writing."""
     data = np.asarray(data)
     if data.size == 0 or data.ndim == 0:
         return group.create_dataset(name, data=data)
-    return group.create_dataset(name, data=data, chunks=True, fletcher32=True)
+    if data.nbytes <= SLAB_BYTES:
+        return group.create_dataset(name, data=data, chunks=True, fletcher32=True)
+    d = group.create_dataset(name, shape=data.shape, dtype=data.dtype, chunks=True,
+                             fletcher32=True)
+    rows = d.chunks[0] * max(1, SLAB_BYTES // (d.chunks[0] * (data.nbytes // len(data))))
+    for start in range(0, len(data), rows):
+        d[start:start + rows] = data[start:start + rows]
+        _stop_if_failed()
+    return d
+
+
+class _Sink:
+    """The file HDF5 writes through (h5py's fileobj driver), which never fails toward HDF5.
+
+    Once a write fails (a full disk), that write and all later ones are kept in memory,
+    so that HDF5 reads back what it wrote and ends its work without an error; the failure
+    is raised by the writer (`_created`), at the latest when HDF5 has closed the file.
+    Signals that arrive while HDF5 runs (Ctrl-C, SIGTERM) are held back and acted on
+    between two slabs or at the end: an exception raised inside HDF5's I/O would crash
+    it as a failed write does."""
+
+    def __init__(self, path):
+        self.path = os.fspath(path)
+        self.fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_TRUNC, 0o666)
+        self.pos = self.size = 0
+        self.error: OSError | None = None
+        self.kept: list[tuple[int, bytes]] = []  # (offset, bytes) not written to disk
+        self.signals: list[int] = []  # held back, in order of arrival
+        self.handlers: dict = {}  # signal -> its handler before the write
+
+    def _pwrite(self, data, offset) -> int:
+        return os.pwrite(self.fd, data, offset)
+
+    # The file-object methods h5py's fileobj driver calls.
+    def seek(self, offset, whence=os.SEEK_SET):
+        self.pos = {os.SEEK_SET: 0, os.SEEK_CUR: self.pos, os.SEEK_END: self.size}[whence] + offset
+        return self.pos
+
+    def tell(self):
+        return self.pos
+
+    def write(self, data):
+        data = memoryview(data).cast("B")
+        done = 0
+        if self.error is None:
+            try:
+                while done < len(data):
+                    done += self._pwrite(data[done:], self.pos + done)
+            except OSError as err:
+                self.error = err
+        if done < len(data):
+            self.kept.append((self.pos + done, bytes(data[done:])))
+        self.pos += len(data)
+        self.size = max(self.size, self.pos)
+        return len(data)
+
+    def readinto(self, buffer):
+        buffer = memoryview(buffer).cast("B")
+        got = os.preadv(self.fd, [buffer], self.pos) if self.pos < self.size else 0
+        for offset, data in self.kept:
+            lo, hi = max(offset, self.pos), min(offset + len(data), self.pos + len(buffer))
+            if lo < hi:
+                buffer[lo - self.pos:hi - self.pos] = data[lo - offset:hi - offset]
+                got = max(got, hi - self.pos)
+        self.pos += got
+        return got
+
+    def read(self, size=-1):
+        buffer = bytearray(max(0, self.size - self.pos) if size < 0 else size)
+        return bytes(buffer[:self.readinto(buffer)])
+
+    def truncate(self, size):
+        if self.error is None:
+            try:
+                os.ftruncate(self.fd, size)
+            except OSError as err:
+                self.error = err
+        self.kept = [(o, d[:max(0, size - o)]) for o, d in self.kept if o < size]
+        self.size = size
+        return size
+
+    def flush(self):
+        pass
+
+    def close(self):  # the descriptor is closed by _created, after HDF5 closed the file
+        pass
+
+    def hold(self, signum, frame):
+        self.signals.append(signum)
+
+
+_WRITING: contextvars.ContextVar[_Sink | None] = contextvars.ContextVar("writing", default=None)
+HELD_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
+def _stop_if_failed() -> None:
+    """Between two HDF5 calls of a write: raise its failed write, or act on a held signal
+    (its handler raises KeyboardInterrupt or SystemExit here, outside HDF5)."""
+    sink = _WRITING.get()
+    if sink is None:
+        return
+    if sink.error is not None:
+        raise sink.error
+    while sink.signals:
+        signum = sink.signals.pop(0)
+        handler = sink.handlers.get(signum)
+        if callable(handler):
+            handler(signum, None)
+        else:
+            sink.signals.insert(0, signum)  # SIG_DFL: delivered when the write ends
+            return
+
+
+@contextmanager
+def _created(tmp, **kwargs):
+    """A new HDF5 file at `tmp` (h5py.File(tmp, "w", **kwargs), libver LIBVER) written
+    through a _Sink: a failed write of it raises that OSError, once HDF5 has closed it."""
+    import h5py
+
+    sink = _Sink(tmp)
+    if threading.current_thread() is threading.main_thread():
+        for signum in HELD_SIGNALS:
+            sink.handlers[signum] = signal.signal(signum, sink.hold)
+    token = _WRITING.set(sink)
+    try:
+        try:
+            with h5py.File(sink, "w", libver=LIBVER, **kwargs) as f:
+                yield f
+        finally:
+            _WRITING.reset(token)
+            os.close(sink.fd)
+            for signum, handler in sink.handlers.items():
+                signal.signal(signum, handler)
+        if sink.error is not None:
+            raise sink.error
+    finally:
+        for signum in sink.signals:  # held back until HDF5 was done
+            signal.raise_signal(signum)
 
 
 def attrs_of(obj) -> dict:
@@ -102,10 +280,49 @@ def regenerate_hint(path, spec_json=None) -> str:
     if spec_json is None:
         return hint + ", or rerun the edmd simulate command that wrote it"
     try:
-        spec = RunSpec.from_dict(json.loads(spec_json))
+        spec = stored_spec(spec_json)
     except (TypeError, ValueError):
         return hint
     return f"{hint}, or regenerate it with: {spec.command_line(path)}"
+
+
+class _StoredSpec(RunSpec):
+    """A run description as stored in a file: checked as a description, but not against
+    this machine's memory (the run was done, maybe on a larger machine; what reading
+    needs is checked by the reader: check_loadable)."""
+
+    def check_resources(self, limit=None) -> None:
+        pass
+
+
+def stored_spec(spec_json) -> RunSpec:
+    """The RunSpec stored in a file (SpecError, a ValueError, when it is not valid)."""
+    values = json.loads(spec_json)
+    _StoredSpec.from_dict(values)
+    return RunSpec(**values)
+
+
+def check_loadable(path, f, names) -> None:
+    """RunFileTooLarge when the datasets `names` of the open file `f` would not fit into
+    this machine's memory: the file is sound, only too large to load here."""
+    need = sum(f[name].size * f[name].dtype.itemsize for name in names)
+    limit = memory_limit()
+    if need > limit:
+        on_disk = os.path.getsize(path)
+        raise RunFileTooLarge(
+            f"{path}: too large to load on this machine: its datasets take "
+            f"{need / 2**30:.3g} GB in memory ({on_disk / 2**30:.3g} GB on disk), more than "
+            f"the {limit / 2**30:.3g} GB of memory here; read the datasets needed with "
+            "edmd.sim.runfile.read_datasets, or use a machine with more memory")
+
+
+def _all_datasets(f) -> list[str]:
+    import h5py
+
+    names = []
+    f.visititems(lambda name, obj: names.append(name) if isinstance(obj, h5py.Dataset)
+                 else None)
+    return names
 
 
 def _spec_json_of(f):
@@ -177,14 +394,24 @@ def git_commit() -> str:
 
 def write_run(path, run: Run) -> None:
     """Write atomically: a temporary file renamed into place, so a killed job leaves
-    either the old file or none, never a truncated one."""
-    import h5py
-
+    either the old file or none, never a truncated one. A failed write (a full disk)
+    raises WriteError and leaves no temporary file; something other than a regular file
+    at `path` (a device, a FIFO) raises OutputError and is left as it is."""
     path = Path(path)
+    refuse_special(path, "output")
+    try:
+        _write_run(path, run)
+    except (WriteError, OutputError):
+        raise
+    except OSError as err:  # a full disk, an I/O error: the .part is gone
+        raise write_error(path, "run file", err) from None
+
+
+def _write_run(path: Path, run: Run) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     tmp = path.with_name(path.name + ".part")
     s = run.spec
-    with removed_on_failure(tmp), h5py.File(tmp, "w", track_order=True, libver=LIBVER) as f:
+    with removed_on_failure(tmp), _created(tmp, track_order=True) as f:
         a = {"spec": s.to_json()}
         for key in ("geometry", "boundary", "phi", "tangential_restitution",
                     "normal_restitution", "seed", "count_walls", "moment_of_inertia"):
@@ -246,15 +473,17 @@ def removed_on_failure(tmp):
         raise
 
 
-def durable_replace(tmp, path) -> None:
+def durable_replace(tmp, path, what: str = "output") -> None:
     """Rename a finished temporary file into place after its bytes reached the disk, so a
-    crash leaves the previous file or the new one, never a torn one."""
+    crash leaves the previous file or the new one, never a torn one. Only a regular file
+    is replaced: anything else at `path` raises OutputError (and the temporary is removed)."""
     with removed_on_failure(tmp):
         fd = os.open(tmp, os.O_RDONLY)
         try:
             os.fsync(fd)
         finally:
             os.close(fd)
+        refuse_special(path, what)  # a rename over /dev/null would replace the device
         os.replace(tmp, path)
     try:
         fd = os.open(os.path.dirname(os.path.abspath(path)), os.O_RDONLY)
@@ -278,8 +507,9 @@ def open_run_file(path):
     if not path.exists():
         raise RunFileError(f"{path}: no such run file; run snakemake again, or the edmd "
                            "simulate command that writes it")
-    if path.is_dir():
-        raise RunFileError(f"{path}: is a directory, not a run file")
+    kind = special_kind(path)
+    if kind is not None:  # a FIFO would block the read, a device give endless bytes
+        raise RunFileError(f"{path}: is {kind}, not a run file")
     try:
         f = h5py.File(path, "r")
     except OSError as err:
@@ -316,6 +546,7 @@ def read_datasets(path, datasets, attrs=()) -> dict:
     """Only the named datasets and attributes ("group/key" or "key") of one run file: a
     light read for analyses that need a few arrays of many files."""
     with open_run_file(path) as f:
+        check_loadable(path, f, datasets)
         out = {name: f[name][()] for name in datasets}
         for name in attrs:
             group, _, key = name.rpartition("/")
@@ -325,10 +556,12 @@ def read_datasets(path, datasets, attrs=()) -> dict:
 
 
 def read_run(path) -> Run:
-    """Read a whole run file; a missing, truncated or incomplete file raises RunFileError."""
+    """Read a whole run file; a missing, truncated or incomplete file raises RunFileError,
+    one whose datasets do not fit into this machine's memory RunFileTooLarge."""
     with open_run_file(path) as f:
         a = dict(f.attrs)
-        spec = RunSpec.from_dict(json.loads(a["spec"]))
+        spec = stored_spec(a["spec"])
+        check_loadable(path, f, _all_datasets(f))
         run = Run(spec=spec, attrs=a, box_width=float(a["box_width"]),
                   box_height=float(a["box_height"]),
                   initial_positions=f["initial/positions"][()],
@@ -371,11 +604,20 @@ def spec_digest(spec: RunSpec) -> str:
 
 def write_checkpoint(path, spec: RunSpec, arrays: dict, values: dict) -> None:
     """Write atomically and durably (temporary file, fsync, rename): a kill during the
-    write leaves the previous checkpoint as it was."""
-    import h5py
+    write, or a failed write (WriteError: a full disk), leaves the previous checkpoint as
+    it was and no temporary file."""
+    refuse_special(path, "checkpoint")
+    try:
+        _write_checkpoint(path, spec, arrays, values)
+    except (WriteError, OutputError):
+        raise
+    except OSError as err:  # a full disk, an I/O error: the .part is gone
+        raise write_error(path, "checkpoint", err) from None
 
+
+def _write_checkpoint(path, spec: RunSpec, arrays: dict, values: dict) -> None:
     tmp = f"{path}.part"
-    with removed_on_failure(tmp), h5py.File(tmp, "w", libver=LIBVER) as f:
+    with removed_on_failure(tmp), _created(tmp) as f:
         f.attrs["spec"] = spec.to_json()
         f.attrs["spec_sha256"] = spec_digest(spec)
         for key, value in values.items():
@@ -387,7 +629,7 @@ def write_checkpoint(path, spec: RunSpec, arrays: dict, values: dict) -> None:
             d.attrs["shape"] = np.asarray(array.shape, np.int64)
         f.attrs["complete"] = True
         f.attrs[DIGEST_ATTR] = attrs_digest(f)
-    durable_replace(tmp, path)
+    durable_replace(tmp, path, "checkpoint")
 
 
 def read_checkpoint(path, spec: RunSpec, arrays: dict) -> dict:

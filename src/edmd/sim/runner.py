@@ -11,7 +11,7 @@ import numpy as np
 
 from edmd.sim import geometry
 from edmd.sim.engine import Simulation
-from edmd.sim.runfile import Run, Snapshots, Traces, git_commit, write_run
+from edmd.sim.runfile import Run, Snapshots, Traces, WriteError, git_commit, write_run
 from edmd.sim.spec import RunSpec
 from edmd.sim.output_files import claimed
 
@@ -44,6 +44,19 @@ class Progress:
             self.stream.write(line + "\n")
         self.stream.flush()
 
+    def note(self, text: str):
+        """One line between the progress lines (on a terminal, below the current one)."""
+        self.stream.write(("\n" if self.tty and self.printed else "") + text + "\n")
+        self.stream.flush()
+
+
+def _note(progress, text: str) -> None:
+    """A message of the run: on the progress stream, or on stderr without one."""
+    if isinstance(progress, Progress):
+        progress.note(text)
+    else:
+        print(text, file=sys.stderr, flush=True)
+
 
 def simulate(spec: RunSpec, out=None, progress=None, initial=None, checkpoint=None,
              checkpoint_every_s: float = 60.0) -> Run:
@@ -54,6 +67,9 @@ def simulate(spec: RunSpec, out=None, progress=None, initial=None, checkpoint=No
     `checkpoint` is a file path: if it holds a checkpoint of this same run, the run resumes
     from it (bit-identical to an uninterrupted run); while running, the state is saved
     there at most every `checkpoint_every_s` seconds; it is deleted when the run is done.
+    A checkpoint that cannot be written (a full disk) is reported once on the progress
+    stream (stderr), and the run goes on, keeping the previous checkpoint. A run file that
+    cannot be written raises edmd.sim.runfile.WriteError (no partial file is left).
     A checkpoint of another run or a damaged one raises edmd.sim.runfile.CheckpointError and is left
     in place. The output and checkpoint locations are checked and locked before the first
     collision (edmd.sim.output_files); a problem raises edmd.sim.output_files.OutputError.
@@ -73,7 +89,8 @@ def _run(spec: RunSpec, out, progress, initial, checkpoint, checkpoint_every_s) 
     geometry.check_no_overlap(positions, width, height, spec.boundary == "periodic")
     sim = Simulation(spec, positions, velocities, width, height)
     sim.start()
-    if checkpoint is not None and os.path.exists(checkpoint):
+    resumed = checkpoint is not None and os.path.exists(checkpoint)
+    if resumed:
         sim.load_checkpoint(checkpoint)
         if progress:
             print(f"resumed from {checkpoint} at step {sim.step}", file=sys.stderr)
@@ -82,6 +99,8 @@ def _run(spec: RunSpec, out, progress, initial, checkpoint, checkpoint_every_s) 
     # Progress stops do not perturb the run (see Simulation.run_to).
     chunk = max(1000, spec.collisions // 100)
     last_save = time.perf_counter()
+    saved_at = sim.step if resumed else None  # the step of the checkpoint on disk
+    failing = False  # the last checkpoint write failed (reported once until one succeeds)
     while sim.step < spec.collisions:
         sim.run_to(min(spec.collisions, (sim.step // chunk + 1) * chunk),
                    stop_at_boundary=checkpoint is not None)
@@ -90,7 +109,15 @@ def _run(spec: RunSpec, out, progress, initial, checkpoint, checkpoint_every_s) 
         if (checkpoint is not None and sim.at_segment_boundary
                 and time.perf_counter() - last_save >= checkpoint_every_s
                 and sim.step < spec.collisions):
-            sim.save_checkpoint(checkpoint)
+            try:
+                sim.save_checkpoint(checkpoint)
+                saved_at, failing = sim.step, False
+            except WriteError as err:
+                if not failing:
+                    kept = ("with no checkpoint yet" if saved_at is None else
+                            f"keeping the previous checkpoint (step {saved_at})")
+                    _note(progress, f"edmd: {err}; the run goes on, {kept}")
+                failing = True
             last_save = time.perf_counter()
     run = collect(sim, positions, velocities, width, height)
     if out is not None:
