@@ -537,7 +537,8 @@ def test_the_rate_is_compared_with_the_dilute_limit_per_disk_disk_collision():
     from edmd.pipeline.claims import _rate_text
 
     row = dict(eps=0.004, eps_err=0.0001, wall_hits_per_collision=0.25)
-    assert _rate_text(dict(row, count_walls=False)) == "eps = 0.004 ± 0.0001 per disk-disk collision"
+    assert _rate_text(dict(row, count_walls=False)) == (
+        "eps = 0.004 ± 0.0001 per disk-disk collision")
     text = _rate_text(dict(row, count_walls=True))
     assert "0.004 ± 0.0001 per event of n_col" in text
     assert text.endswith("0.005 ± 0.00013 per disk-disk collision")
