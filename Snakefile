@@ -43,6 +43,17 @@ include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/paper.smk"
 
 
+# Jobs that only gather small tables run where Snakemake runs, not as cluster jobs.
+localrules:
+    table,
+    claims,
+    paper_numbers,
+    sweep_table,
+    sweep_summary,
+    sweep_benchmark,
+    sweep_paper,
+
+
 rule all:
     default_target: True
     input:

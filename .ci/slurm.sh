@@ -142,10 +142,10 @@ else
     local_results=$tmp/local/results
 fi
 
-# On a two-core test node each job's start-up dominates, so two seeds go into one SLURM job
-# here (SEEDS_PER_GROUP=1 for the profile's own fan-out, one job per seed); the results must
-# not depend on it.
-seeds_per_group=${SEEDS_PER_GROUP:-2}
+# The profile's own fan-out, one SLURM job per seed (SEEDS_PER_GROUP=2 puts two into each;
+# a group asks for one core per seed, so on this two-core node its seeds then share the
+# node with nothing else). The results must not depend on it.
+seeds_per_group=${SEEDS_PER_GROUP:-1}
 say "run of config/ci.yaml through profiles/slurm ($seeds_per_group seeds per SLURM job)"
 (cd "$tmp/slurm" && PYTHONPATH="$tmp/slurm/src" timeout 1800 \
     snakemake --profile profiles/slurm --configfile config/ci.yaml --jobs 4 \

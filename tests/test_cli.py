@@ -2,6 +2,7 @@
 
 import os
 import signal
+import stat
 import subprocess
 import sys
 import time
@@ -98,3 +99,66 @@ def test_kill_and_resume_is_bit_identical(tmp_path):
     assert a.keys() == b.keys()
     for name in a:
         np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+
+
+def test_info_refuses_a_fifo_or_a_device_without_blocking(tmp_path):
+    """Was: `edmd info fifo` waited forever for a writer."""
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    for path, kind in ((fifo, "a FIFO (named pipe)"), ("/dev/null", "a character device")):
+        if not os.path.exists(path):
+            continue
+        result = run_cli("info", str(path), timeout=60)
+        assert result.returncode == 1 and result.stdout == ""
+        assert result.stderr == f"edmd info: error: {path}: is {kind}, not a run file\n"
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode)
+
+
+def big_run_file(tmp_path):
+    """A run file whose description needs petabytes of memory (10^12 collisions, a snapshot
+    at each): more than any machine, as a run of a larger machine is more than this one's.
+    The file itself is small (write_run does not check the description)."""
+    from edmd import simulate
+    from edmd.sim.runfile import write_run
+    from edmd.sim.spec import RunSpec
+
+    run = simulate(RunSpec(collisions=2000))
+    run.spec = RunSpec(collisions=10**12, snapshot_every=1, log_energy_stride=0)
+    with pytest.raises(ValueError, match="GB of memory"):
+        run.spec.validate()
+    path = tmp_path / "big.h5"
+    write_run(path, run)
+    return path
+
+
+def test_a_run_too_big_for_this_machine_is_read_not_called_damaged(tmp_path):
+    """Was: '<file>: damaged or not an edmd run file (this run needs about ... GB of
+    memory ...); delete it'. Reading applies no memory bound to the run's description."""
+    from edmd.sim.runfile import read_run
+
+    path = big_run_file(tmp_path)
+    assert read_run(path).spec.collisions == 10**12
+    result = run_cli("info", str(path))
+    assert result.returncode == 0, result.stderr
+    assert "steps 1000000000000" in result.stdout and result.stderr == ""
+
+
+def test_a_file_too_large_to_load_is_refused_as_too_large_with_its_size(tmp_path,
+                                                                        monkeypatch, capsys):
+    import edmd.sim.runfile as io
+    from edmd import cli
+
+    path = big_run_file(tmp_path)
+    monkeypatch.setattr(io, "memory_limit", lambda: 10_000)  # a machine of 10 kB
+    with pytest.raises(io.RunFileTooLarge) as err:
+        io.read_run(path)
+    message = str(err.value)
+    assert message.startswith(f"{path}: too large to load on this machine: its datasets take ")
+    assert " kB in memory (" in message and "more than the 9.77 kB of memory here" in message
+    assert "damaged" not in message and "delete" not in message
+    with pytest.raises(io.RunFileTooLarge):
+        io.read_datasets(path, ["initial/positions", "final/positions", "energy/log_E"])
+    assert io.read_datasets(path, ["initial/positions"])["initial/positions"].shape == (256, 2)
+    assert cli.main(["info", str(path)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"edmd info: error: {path}: too large to load") and "\n" not in err

@@ -13,18 +13,26 @@ from edmd.pipeline.scenes import expand_scenes
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_profile_dry_run_fans_out_one_job_per_seed():
+def dry_run(*args):
     result = subprocess.run(
         [sys.executable, "-m", "snakemake", "--profile", "profiles/slurm", "-n", "--forceall",
-         "--configfile", "config/ci.yaml"],
+         "--configfile", "config/ci.yaml", *args],
         cwd=ROOT, capture_output=True, text=True, timeout=300)
     assert result.returncode == 0, result.stderr[-2000:]
+    return result.stdout
+
+
+def test_profile_dry_run_fans_out_one_job_per_seed_or_seeds_per_job():
     config = yaml.safe_load((ROOT / "config/ci.yaml").read_text())
     scenes = expand_scenes(config["scenes"], config["readings"], config.get("scene_defaults"))
     seeds = sum(scene["seeds"] for scene in scenes.values())
-    jobs = re.search(r"^simulate\s+(\d+)$", result.stdout, re.M)
+    out = dry_run()
+    jobs = re.search(r"^simulate\s+(\d+)$", out, re.M)
     assert jobs and int(jobs.group(1)) == seeds
-    assert "slurm_partition=debug" in result.stdout
+    assert out.count("Group job seeds") == seeds  # each seed its own SLURM job
+    assert "slurm_partition=debug" in out
+    # The one setting of the fan-out: ten seeds to a SLURM job.
+    assert dry_run("--group-components", "seeds=10").count("Group job seeds") == -(-seeds // 10)
 
 
 def test_profile_uses_the_slurm_executor_without_accounting():
