@@ -41,12 +41,18 @@ include: "workflow/rules/benchmarks.smk"
 include: "workflow/rules/sweep_scenes.smk"
 include: "workflow/rules/sweeps.smk"
 include: "workflow/rules/paper.smk"
+include: "workflow/rules/report.smk"
+
+
+# The HTML report opens on the story of what was found (written by rule story).
+report: STORY
 
 
 # Jobs that only gather small tables run where Snakemake runs, not as cluster jobs.
 localrules:
     table,
     claims,
+    story,
     paper_numbers,
     sweep_table,
     sweep_summary,
@@ -60,3 +66,4 @@ rule all:
         all_figures(),
         f"{TABLES}/claims.csv",
         f"{TABLES}/claims.md",
+        STORY,

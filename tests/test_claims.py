@@ -542,3 +542,30 @@ def test_the_rate_is_compared_with_the_dilute_limit_per_disk_disk_collision():
     text = _rate_text(dict(row, count_walls=True))
     assert "0.004 ± 0.0001 per event of n_col" in text
     assert text.endswith("0.005 ± 0.00013 per disk-disk collision")
+
+
+def test_the_report_story_counts_every_claim_and_escapes_the_measured_text():
+    from docutils.core import publish_parts
+
+    from edmd.pipeline.story import story_rst
+
+    info = dict(n_disks=64, phi=1.1, e=0.5, r=1.0, seeds=4, transient=1280, collisions=2560)
+    scenes = {"paper_tight": info, "elastic_tight": dict(info, e=1.0),
+              "stationary_tight": dict(info, transient=20480)}
+    readings = {"tight": {"paper": "paper_tight", "control": "elastic_tight",
+                          "stationary": "stationary_tight"}}
+    rows = [dict(claim="PDF of v~_x non-Gaussian", reading="tight",
+                 scenes="paper_tight, elastic_tight", measured="kurtosis |1.6| *big*",
+                 verdict="reproduced"),
+            dict(claim="a rate", reading="tight", scenes="paper_tight", measured="eps_1",
+                 verdict="not reproduced"),
+            dict(claim="a rate [stationary]", reading="tight", scenes="stationary_tight",
+                 measured="eps", verdict="inconclusive")]
+    text = story_rst(rows, scenes, readings, ["fig5_pdf.png"])
+    assert "Of the 2 checks of the paper's claims on its own protocol: 1 reproduced, " \
+           "1 not reproduced, 0 inconclusive" in text
+    assert "0 reproduced, 0 not reproduced, 1 inconclusive" in text  # beyond the paper
+    targets = "\n\n.. _claims.csv: x\n.. _fig5_pdf.png: x\n"
+    html = publish_parts(text + targets, writer_name="html",
+                         settings_overrides={"report_level": 5})["html_body"]
+    assert "system-message" not in html and "v~_x" in html and "|1.6| *big*" in html
