@@ -81,6 +81,7 @@ def write_dataset(group, name: str, data):
     a damaged chunk raises OSError when read. An empty array has no chunk (and no data).
     A large one is written in slabs of whole chunks; between two, a failed write of the
     file (a full disk) or a Ctrl-C stops the writing."""
+    _stop_if_failed()
     data = np.asarray(data)
     if data.size == 0 or data.ndim == 0:
         return group.create_dataset(name, data=data)
@@ -101,9 +102,10 @@ class _Sink:
     Once a write fails (a full disk), that write and all later ones are kept in memory,
     so that HDF5 reads back what it wrote and ends its work without an error; the failure
     is raised by the writer (`_created`), at the latest when HDF5 has closed the file.
-    Signals that arrive while HDF5 runs (Ctrl-C, SIGTERM) are held back and acted on
-    between two slabs or at the end: an exception raised inside HDF5's I/O would crash
-    it as a failed write does."""
+    Signals with a Python handler (Ctrl-C, SIGTERM in `edmd simulate`) that arrive while
+    HDF5 runs are held back and handled between two slabs or at the end: the exception a
+    handler raises (KeyboardInterrupt, SystemExit) would crash HDF5 as a failed write does
+    if it were raised inside its I/O."""
 
     def __init__(self, path):
         self.path = os.fspath(path)
@@ -143,6 +145,8 @@ class _Sink:
     def readinto(self, buffer):
         buffer = memoryview(buffer).cast("B")
         got = os.preadv(self.fd, [buffer], self.pos) if self.pos < self.size else 0
+        if self.kept:
+            buffer[got:] = bytes(len(buffer) - got)
         for offset, data in self.kept:
             lo, hi = max(offset, self.pos), min(offset + len(data), self.pos + len(buffer))
             if lo < hi:
@@ -187,14 +191,9 @@ def _stop_if_failed() -> None:
         return
     if sink.error is not None:
         raise sink.error
-    while sink.signals:
+    if sink.signals:
         signum = sink.signals.pop(0)
-        handler = sink.handlers.get(signum)
-        if callable(handler):
-            handler(signum, None)
-        else:
-            sink.signals.insert(0, signum)  # SIG_DFL: delivered when the write ends
-            return
+        sink.handlers[signum](signum, None)
 
 
 @contextmanager
@@ -206,7 +205,9 @@ def _created(tmp, **kwargs):
     sink = _Sink(tmp)
     if threading.current_thread() is threading.main_thread():
         for signum in HELD_SIGNALS:
-            sink.handlers[signum] = signal.signal(signum, sink.hold)
+            handler = signal.getsignal(signum)
+            if callable(handler):  # Python code: it must not run inside HDF5
+                sink.handlers[signum] = signal.signal(signum, sink.hold)
     token = _WRITING.set(sink)
     try:
         try:
@@ -310,10 +311,18 @@ def check_loadable(path, f, names) -> None:
     if need > limit:
         on_disk = os.path.getsize(path)
         raise RunFileTooLarge(
-            f"{path}: too large to load on this machine: its datasets take "
-            f"{need / 2**30:.3g} GB in memory ({on_disk / 2**30:.3g} GB on disk), more than "
-            f"the {limit / 2**30:.3g} GB of memory here; read the datasets needed with "
-            "edmd.sim.runfile.read_datasets, or use a machine with more memory")
+            f"{path}: too large to load on this machine: its datasets take {_size(need)} "
+            f"in memory ({_size(on_disk)} on disk), more than the {_size(limit)} of memory "
+            "here; read only the datasets needed (edmd.sim.runfile.read_datasets), or use a "
+            "machine with more memory")
+
+
+def _size(nbytes: int) -> str:
+    """'3.2 GB' (units of 1024, as the memory estimates of RunSpec)."""
+    for unit, scale in (("TB", 2**40), ("GB", 2**30), ("MB", 2**20), ("kB", 2**10)):
+        if nbytes >= scale:
+            return f"{nbytes / scale:.3g} {unit}"
+    return f"{nbytes} bytes"
 
 
 def _all_datasets(f) -> list[str]:
