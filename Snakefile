@@ -40,6 +40,7 @@ include: "workflow/rules/notebooks.smk"
 include: "workflow/rules/benchmarks.smk"
 include: "workflow/rules/sweep_scenes.smk"
 include: "workflow/rules/sweeps.smk"
+include: "workflow/rules/movies.smk"
 include: "workflow/rules/paper.smk"
 include: "workflow/rules/report.smk"
 

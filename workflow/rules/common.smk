@@ -12,6 +12,8 @@ os.environ["PATH"] = os.pathsep.join(
     [os.path.dirname(sys.executable), os.environ.get("PATH", "")]
 )
 
+from snakemake.exceptions import WorkflowError
+
 from edmd.pipeline import scenes as scene_keys
 from edmd.pipeline.code_inputs import package_files_of
 from edmd.pipeline.config import ConfigError, check_config
@@ -29,12 +31,17 @@ except ConfigError as err:
     sys.exit(f"Config error: {err}")
 
 SCENES = config["scenes"]
-# Scenes that config `sweeps:` expand into (workflow/rules/sweep_scenes.smk fills this in).
+# Scenes that config `sweeps:` expand into (workflow/rules/sweep_scenes.smk fills this in),
+# and the movies' scenes (workflow/rules/movies.smk).
 SWEEP_SCENES = {}
+MOVIE_SCENES = {}
 
 
 def scene_config(scene):
-    return SCENES[scene] if scene in SCENES else SWEEP_SCENES[scene]
+    for scenes in (SCENES, SWEEP_SCENES, MOVIE_SCENES):
+        if scene in scenes:
+            return scenes[scene]
+    raise WorkflowError(f"no scene {scene!r} in the config (scenes:, sweeps:, movies:)")
 
 
 READINGS = config["readings"]

@@ -3,8 +3,6 @@
 # read. The sweeps are not in the default target: a bad sweep stops, before any job, only
 # the targets that need it (sweeps, paper), with its one-line message.
 
-from snakemake.exceptions import WorkflowError
-
 from edmd.pipeline.sweep_plan import (
     SweepPlan,
     expand_sweeps,

@@ -250,6 +250,34 @@ properties:
           bounces: {type: integer, minimum: 1, maximum: 100000, default: 60}
           seed: {type: integer, minimum: 0, maximum: 9223372036854775807, default: 1}
 
+  movies:
+    type: object
+    additionalProperties: false
+    default: {}
+    description: >
+      The movies target (snakemake movies): one movie of one seed for the paper scene and
+      the control of each reading, and its first rotating scene, from movie scenes that
+      record a snapshot every `every_per_disk` collisions per disk.
+    properties:
+      every_per_disk:
+        type: integer
+        minimum: 1
+        maximum: 1000
+        default: 1
+        description: collisions per disk between two frames
+      fps:
+        type: integer
+        minimum: 1
+        maximum: 120
+        default: 20
+        description: frames per second of the movies
+      dpi:
+        type: integer
+        minimum: 20
+        maximum: 600
+        default: 100
+        description: resolution of the movies' frames
+
   limits:
     type: object
     additionalProperties: false

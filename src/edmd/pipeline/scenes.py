@@ -139,6 +139,23 @@ def run_spec(s: dict) -> dict:
     )
 
 
+def movie_scenes(scenes: dict, readings: dict, every_per_disk: int) -> dict:
+    """{movie_<scene>: scene} for the paper scene and the control of every reading, and its
+    first rotating scene: the scene with one seed, its energy series and a snapshot every
+    `every_per_disk` collisions per disk over the observation, and nothing else. Derived
+    like the controls, so an edited paper scene moves its movie too."""
+    out = {}
+    for pair in readings.values():
+        for name in [pair["paper"], pair["control"], *pair.get("rotating", [])[:1]]:
+            s = scenes[name]
+            n = s["lx"] * s["ly"]
+            observables = {"snapshots": {"every": every_per_disk * n}}
+            if "energy" in s["observables"]:
+                observables["energy"] = dict(s["observables"]["energy"])
+            out[f"movie_{name}"] = dict(copy.deepcopy(s), seeds=1, observables=observables)
+    return out
+
+
 def roughness(s: dict) -> float:
     """beta of a rotating scene: its `roughness`, or -e (the infinite-inertia limit)."""
     beta = s.get("roughness")
