@@ -2,9 +2,9 @@
 # The SLURM profile, tested for real: a single-node SLURM cluster on localhost (Debian
 # slurm-wlm + munge), the reduced config (config/ci.yaml) run once locally (or taken from
 # LOCAL_RESULTS, a results/ folder of such a run) and once through
-# `snakemake --profile profiles/slurm` (SEEDS_PER_GROUP seeds per SLURM job), and the claims
-# table, every analysis table and every PNG compared byte for byte. Every daemon started here is stopped
-# by its pid on exit. Needs root (apt-get, /etc/slurm/slurm.conf). Called from .ci/run;
+# `snakemake --profile profiles/slurm` (SEEDS_PER_GROUP seeds per SLURM job) for a part of
+# the DAG with every kind of job, and its results compared with the local ones. Every daemon
+# started here is stopped by its pid on exit. Needs root (apt-get, /etc/slurm/slurm.conf). Called from .ci/run;
 # alone: `.ci/slurm.sh` (KEEP=1 keeps the temporary folder for a look at the logs).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -146,9 +146,14 @@ fi
 # a group asks for one core per seed, so on this two-core node its seeds then share the
 # node with nothing else). The results must not depend on it.
 seeds_per_group=${SEEDS_PER_GROUP:-1}
+# A part of the DAG that has every kind of cluster job (simulations, analyses of one scene
+# and of several, a figure) at a tenth of the whole's jobs: on a two-core test node each
+# SLURM job pays seconds of start-up.
+targets=(results/figures/fig2_energy.png results/analysis/paper_tight/pdf.npz
+         results/analysis/elastic_tight/pdf.npz)
 say "run of config/ci.yaml through profiles/slurm ($seeds_per_group seeds per SLURM job)"
 (cd "$tmp/slurm" && PYTHONPATH="$tmp/slurm/src" timeout 1800 \
-    snakemake --profile profiles/slurm --configfile config/ci.yaml --jobs 4 \
+    snakemake "${targets[@]}" --profile profiles/slurm --configfile config/ci.yaml --jobs 4 \
     --group-components seeds="$seeds_per_group" --seconds-between-status-checks 2 \
     >"$tmp/slurm.log" 2>&1) || { tail -40 "$tmp/slurm.log"; exit 1; }
 
@@ -165,38 +170,31 @@ if scontrol show job -o | grep -v "JobState=COMPLETED" | grep -q JobId=; then
     exit 1
 fi
 
-# claims.csv and the PNGs byte for byte; the other tables equal except their wall-clock
+# The targets' files byte for byte, and the per-scene rows equal except their wall-clock
 # columns (collisions per second differ between any two runs).
-python - "$local_results" "$tmp/slurm/results" <<'PY'
+python - "$local_results" "$tmp/slurm/results" "${targets[@]}" <<'PY'
 import csv, filecmp, re, sys
 from pathlib import Path
 
 local, slurm = Path(sys.argv[1]), Path(sys.argv[2])
+targets = [Path(t).relative_to("results") for t in sys.argv[3:]]
 timing = re.compile(r"per_second|wall_time|elapsed")
-bad = []
-for f in sorted(local.glob("figures/*.png")) + [local / "tables/claims.csv",
-                                                local / "tables/claims.md"]:
-    other = slurm / f.relative_to(local)
-    if not (other.exists() and filecmp.cmp(f, other, shallow=False)):
-        bad.append(str(f.relative_to(local)))
-# The default target's tables (a LOCAL_RESULTS folder may hold the sweeps' too).
-tables = [local / f"tables/{name}.csv" for name in
-          ("dissipation", "spectra", "pdf", "displacement", "lorentzian", "claims")]
-for f in tables:
-    other = slurm / f.relative_to(local)
+bad = [str(t) for t in targets
+       if not ((slurm / t).exists() and filecmp.cmp(local / t, slurm / t, shallow=False))]
+rows = sorted(p.relative_to(slurm) for p in slurm.glob("analysis/*/*.csv"))
+for f in rows:
     # Each table's last line is its digest (edmd.pipeline.files), not a row.
-    rows = [list(csv.DictReader(line for line in open(p) if not line.startswith("# sha256")))
-            if p.exists() else None for p in (f, other)]
-    strip = [None if r is None else [{k: v for k, v in row.items() if not timing.search(k)}
-                                     for row in r] for r in rows]
-    if strip[0] != strip[1]:
-        bad.append(str(f.relative_to(local)))
+    tables = [[{k: v for k, v in row.items() if not timing.search(k)}
+               for row in csv.DictReader(line for line in open(p)
+                                         if not line.startswith("# sha256"))]
+              for p in (local / f, slurm / f)]
+    if tables[0] != tables[1]:
+        bad.append(str(f))
 for name in bad:
     print(f"slurm.sh: {name} differs between the local and the SLURM run", file=sys.stderr)
-pngs = len(list(local.glob("figures/*.png")))
-if not pngs or bad:
+if not rows or bad:
     sys.exit(1)
-print(f"== slurm: claims.csv and {pngs} PNGs byte-identical, {len(tables)} tables equal "
+print(f"== slurm: {len(targets)} targets byte-identical, {len(rows)} analysis tables equal "
       "(wall-clock columns aside)")
 PY
 say "passed"
