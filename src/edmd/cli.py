@@ -106,6 +106,21 @@ def build_parser() -> argparse.ArgumentParser:
                      help="seconds between checkpoints")
     info = sub.add_parser("info", help="summarise a run file")
     info.add_argument("path")
+    movie = sub.add_parser("movie", help="a movie (MP4 or GIF) of a run file's snapshots")
+    movie.error = lambda message: movie.exit(2, f"edmd movie: error: {message}\n")
+    movie.add_argument("path", help="run file with snapshots (edmd simulate --snapshot-every N)")
+    movie.add_argument("--out", default=None, help="RUN.mp4 or RUN.gif (default: the run "
+                       "file's name with .mp4)")
+    movie.add_argument("--every", type=int, default=1,
+                       help="use every this many snapshots (default: 1)")
+    movie.add_argument("--fps", type=float, default=20.0,
+                       help="frames per second (default: 20)")
+    movie.add_argument("--dpi", type=float, default=100.0,
+                       help="pixels per inch of a frame (default: 100)")
+    movie.add_argument("--lag", type=int, default=None,
+                       help="draw the coarse-grained displacement field over the next this "
+                            "many snapshots (Fig. 6; default: none)")
+    movie.add_argument("--quiet", action="store_true", help="no progress output")
     return parser
 
 
@@ -208,10 +223,43 @@ def cmd_info(args) -> int:
     return 0
 
 
+def cmd_movie(args) -> int:
+    import subprocess
+
+    from edmd.plots.movie import MovieError, write_movie
+    from edmd.sim.output_files import OutputError
+    from edmd.sim.runfile import RunFileError
+
+    out = args.out or os.path.splitext(args.path)[0] + ".mp4"
+    progress = None if args.quiet else (
+        lambda line: print(f"edmd movie: {line}", file=sys.stderr, flush=True))
+    try:
+        frames = write_movie(args.path, out, every=args.every, fps=args.fps, dpi=args.dpi,
+                             lag=args.lag, progress=progress)
+    except MovieError as err:
+        # Name the option as the user typed it: 'every = 0: ...' -> '--every = 0: ...'.
+        text = str(err)
+        for name in ("out", "every", "fps", "dpi", "lag"):
+            if text.startswith(name + " = "):
+                text = "--" + text
+        print(f"edmd movie: error: {text}", file=sys.stderr)
+        return 2
+    except (RunFileError, OutputError) as err:  # their messages name the file
+        print(f"edmd movie: error: {err}", file=sys.stderr)
+        return 1
+    except (OSError, subprocess.CalledProcessError) as err:
+        print(f"edmd movie: error: cannot write {out}: {' '.join(str(err).split())[:300]}",
+              file=sys.stderr)
+        return 1
+    print(f"wrote {out}: {frames} frames at {args.fps:g} frames/s")
+    return 0
+
+
 def main(argv=None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        status = {"simulate": cmd_simulate, "info": cmd_info}[args.command](args)
+        status = {"simulate": cmd_simulate, "info": cmd_info,
+                  "movie": cmd_movie}[args.command](args)
         sys.stdout.flush()
     except BrokenPipeError:
         # `edmd info f | head`: the reader left; say nothing more (and let no flush at
