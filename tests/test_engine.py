@@ -106,7 +106,7 @@ def test_overlapping_disks_that_overfill_a_cell_are_a_clear_error():
     spec = RunSpec(geometry="random", n_disks=5, area_fraction=0.05, collisions=10)
     pos = np.full((5, 2), 5.0) + 0.01 * np.arange(5)[:, None]
     vel = np.ones((5, 2))
-    sim = Simulation(spec, pos, vel, 20.0, 20.0)
+    sim = Simulation(spec, pos, vel, 20.0, 20.0, cell_side=geometry.MIN_CELL_SIDE)
     with pytest.raises(SimulationError, match="does not fit into its cell"):
         sim.start()
 
@@ -234,15 +234,140 @@ def test_cell_capacity_holds_the_densest_cells():
     from edmd.sim import kernels as K
     from edmd.sim.engine import Simulation
 
-    assert K.cell_capacity(2.07, 2.03) == 4 and K.cell_capacity(2.9, 2.1) == K.MAX_CELL_CAP
+    assert K.cell_capacity(2.07, 2.03) == 4 and K.cell_capacity(2.9, 2.1) == 8
     spec = RunSpec(geometry="random", n_disks=4, area_fraction=0.05, collisions=200,
                    count_walls=True)
     # Box 20 x 20: 9 x 9 cells 2.22 wide; four centres 2.05 apart in the corners of the
     # cell [6.67, 8.89)^2.
     pos = np.array([[6.7, 6.7], [8.75, 6.7], [6.7, 8.75], [8.75, 8.75]])
     vel = np.array([[1.0, 0.3], [-0.2, 1.0], [0.5, -1.0], [-1.0, -0.4]])
-    sim = Simulation(spec, pos, vel, 20.0, 20.0)
+    sim = Simulation(spec, pos, vel, 20.0, 20.0, cell_side=geometry.MIN_CELL_SIDE)
     sim.start()
     assert sim.cells.shape[1] - 1 == 4 and sim.cells[:, 0].max() == 4
     sim.run_to(200)
     assert sim.counters()["disk_collisions"] > 0
+
+
+# ------------------------------------------------------------------ cells sized to the density
+def test_cell_side_follows_the_area_fraction():
+    """One-diameter cells from area fraction ~0.25 up (the paper's dense state keeps its
+    grid), larger ones the more dilute the gas; a box keeps at least 3 cells a side."""
+    from edmd.sim.engine import Simulation
+
+    sides = [geometry.engine_cell_side(256, eta) for eta in (0.01, 0.02, 0.05, 0.1, 0.2)]
+    assert sides == sorted(sides, reverse=True) and 10 < sides[1] < 12
+    for eta in (0.3, 0.45, 0.72):
+        assert geometry.engine_cell_side(256, eta) == geometry.MIN_CELL_SIDE
+    spec = RunSpec(**PAPER, collisions=10)
+    pos, vel, w, h = geometry.initial_state(spec)
+    sim = Simulation(spec, pos, vel, w, h)
+    assert sim.cell_grid == geometry.cell_grid(w, h) and sim.cell_grid[:2] == (18, 15)
+    dilute = RunSpec(geometry="random", n_disks=4, area_fraction=0.001, boundary="periodic")
+    assert geometry.cell_grid(*geometry.box_size(dilute), 1e6)[:2] == (3, 3)
+
+
+def collision_sequence(spec, cell_side=None):
+    """Pairs and physical times of the first spec.collisions collisions."""
+    from edmd.sim.engine import Simulation
+
+    pos, vel, w, h = geometry.initial_state(spec)
+    sim = Simulation(spec, pos, vel, w, h, cell_side=cell_side)
+    sim.start()
+    times = []
+    for k in range(1, spec.collisions + 1):
+        sim.run_to(k)
+        times.append(math.exp(sim.pressure()["log_elapsed_time"]))
+    return sim.pairs, np.array(times), sim
+
+
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+@pytest.mark.parametrize("eta", [0.02, 0.05, 0.1])
+def test_density_sized_cells_give_the_same_collisions(boundary, eta):
+    """Cells several diameters wide in a dilute gas: the same colliding pairs at the same
+    times (1e-9 relative) as one-diameter cells. Only round-off differs, and a hard-disk gas
+    amplifies it (here ~1e-9 after 1.3-2.3 collisions per disk, as between either grid and
+    a long-double run), so the runs are short."""
+    spec = RunSpec(geometry="random", n_disks=256, area_fraction=eta, boundary=boundary,
+                   collisions=200, record_pairs=True, seed=5)
+    pairs, times, sim = collision_sequence(spec)
+    assert sim.cell_grid[2] > 3.5  # cells larger than one diameter are in use
+    one_pairs, one_times, _ = collision_sequence(spec, geometry.MIN_CELL_SIDE)
+    np.testing.assert_array_equal(pairs, one_pairs)
+    np.testing.assert_allclose(times, one_times, rtol=1e-9, atol=0)
+
+
+def periodic_brute_force(positions, velocities, width, height, e, n_collisions):
+    """All pairs under their nine nearest images tested at every event, every disk moved
+    every event; the periodic twin of edmd.sim.reference.brute_force (r = 1)."""
+    x, v = positions.copy(), velocities.copy()
+    box = np.array([width, height])
+    iu, ju = np.triu_indices(len(x), 1)
+    shifts = np.array([(a, b) for a in (-1, 0, 1) for b in (-1, 0, 1)]) * box
+    pairs = []
+    while len(pairs) < n_collisions:
+        dr = x[iu] - x[ju]
+        dr = dr - box * np.round(dr / box)
+        dr = dr[None] + shifts[:, None]  # (9, pairs, 2)
+        dv = v[iu] - v[ju]
+        b = np.einsum("sij,ij->si", dr, dv)
+        c = np.einsum("sij,sij->si", dr, dr) - 4.0
+        a = np.einsum("ij,ij->i", dv, dv)
+        disc = b * b - a * c
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tp = np.where((b < 0) & (disc > 0), c / (-b + np.sqrt(np.maximum(disc, 0))), np.inf)
+        k = int(np.argmin(tp.min(axis=0)))
+        x = (x + v * tp[:, k].min()) % box
+        i, j = iu[k], ju[k]
+        d = x[j] - x[i]
+        d -= box * np.round(d / box)
+        n = d / np.linalg.norm(d)
+        g = v[i] - v[j]
+        gn = (g @ n) * n
+        dvel = gn + 0.5 * (1 - e) * (g - gn)
+        v[i] -= dvel
+        v[j] += dvel
+        pairs.append((min(i, j), max(i, j)))
+    return np.array(pairs), x, v
+
+
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+def test_dilute_gas_matches_brute_force(boundary):
+    """A dilute gas in the engine's large cells against the brute-force engines: the same
+    pairs, final positions and velocities within 1e-9."""
+    spec = RunSpec(geometry="random", n_disks=128, area_fraction=0.03, boundary=boundary,
+                   tangential_restitution=0.5, collisions=100, record_pairs=True, seed=4)
+    pos0, vel0, w, h = geometry.initial_state(spec)
+    pairs, times, sim = collision_sequence(spec)
+    assert sim.cell_grid[2] > 6
+    if boundary == "walls":
+        ref_pairs, x, v = brute_force(pos0, vel0, w, h, 0.5, 1.0, spec.collisions)
+        ref_pairs = np.sort(ref_pairs, axis=1)
+    else:
+        ref_pairs, x, v = periodic_brute_force(pos0, vel0, w, h, 0.5, spec.collisions)
+    np.testing.assert_array_equal(pairs, ref_pairs)
+    gap = sim.positions_now() - x
+    if boundary == "periodic":
+        gap -= np.array([w, h]) * np.round(gap / [w, h])
+    np.testing.assert_allclose(gap, 0.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(sim.physical_velocities(), v, rtol=0, atol=1e-9)
+
+
+def test_a_dense_cluster_fits_into_large_cells():
+    """A cooling gas clusters: a hexagonal cluster of touching disks inside a dilute box
+    fits into the large cells (cell_capacity) and its disks collide normally."""
+    from edmd.sim import kernels as K
+    from edmd.sim.engine import Simulation
+
+    rows = [(2.0 * (1 + 1e-6) * (i + 0.5 * (j % 2)), math.sqrt(3) * (1 + 1e-6) * j)
+            for j in range(8) for i in range(8)]
+    pos = np.array(rows) + 100.0
+    width = height = 250.0
+    spec = RunSpec(geometry="random", n_disks=len(pos), area_fraction=0.003, collisions=500)
+    vel = np.random.default_rng(1).uniform(-0.5, 0.5, pos.shape)
+    sim = Simulation(spec, pos, vel, width, height)
+    cw, ch = sim.cell_grid[2:]
+    assert cw > 20 and sim.cells.shape[1] - 1 == K.cell_capacity(cw, ch)
+    sim.start()
+    assert sim.cells[:, 0].max() > 20  # most of the cluster in one cell
+    sim.run_to(500)
+    assert sim.counters()["disk_collisions"] == 500

@@ -332,12 +332,12 @@ class _Movie:
             r"speed $|\tilde v| = |v|\,e^{\epsilon n/2}$")
             + f", in units of the initial rms speed $v_{{rms}}(0)$ = {d['v0']:.4g}"
             + (" (a = 1)" if d["spin"] else ""))
-        lines.append(f"$\\epsilon$ = {d['eps']:.3g} per step ({d['eps_from']}); strip: "
+        lines.append(f"$\\epsilon$ = {d['eps']:.3g} per unit of n_col ({d['eps_from']}); strip: "
                      r"$\tilde E = E\,e^{\epsilon n}$")
         if self.fields is not None:
             lines.append(f"arrows: mean displacement per cell ({self.cells[0]} x "
                          f"{self.cells[1]}) over the next {self.lag} snapshots "
-                         f"({int(d['n_col'][self.lag] - d['n_col'][0])} steps)")
+                         f"({int(d['n_col'][self.lag] - d['n_col'][0])} collisions)")
         return lines
 
     def displacement_fields(self, frames) -> dict:

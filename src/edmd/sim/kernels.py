@@ -60,16 +60,18 @@ def cell_capacity(cw, ch):
     2a, so a grid of such squares over the cell bounds the count (4 in cells narrower than
     2 sqrt(2) a, the usual case, and a short row keeps the grid small at large N); in large
     cells the disks' area is the tighter bound: they lie in the cell grown by a on each
-    side, so count < (cw + 2a)(ch + 2a) / (pi a^2)."""
+    side, so count < (cw + 2a)(ch + 2a) / (pi a^2). Rows of more than 4 slots get at least
+    8, the length a prediction copies at once."""
     square = math.sqrt(2.0) * (1.0 - 1e-6)
     squares = (int(cw / square) + 1) * (int(ch / square) + 1)
     area = int((cw + 2.0 + 1e-6) * (ch + 2.0 + 1e-6) / math.pi)
-    return min(squares, area)
+    bound = min(squares, area)
+    return 4 if bound <= 4 else max(bound, 8)  # rows past 4 slots have 8 (nearest_in_block)
 
 
 def near_size(capacity):
-    """Length of `near`: the 3x3 block's members; one-diameter cells (capacity 4) copy
-    whole rows, and the ninth copy may write a whole row past the last member."""
+    """Length of `near`: the 3x3 block's members; a prediction copies rows in fixed lengths
+    (4 or 8 slots), so the ninth copy may write past the last member."""
     return 9 * capacity
 
 
@@ -322,12 +324,15 @@ def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, ki
     for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
         for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
             row = ky * ncx + kx
-            # The first 4 slots as a fixed-length copy the compiler unrolls (all of a
-            # one-diameter cell's row); larger cells copy their further members after.
-            for s in range(4):
-                near[nb + s] = cells[row, 1 + s]
-            if cap > 4:
-                for s in range(4, cells[row, 0]):
+            # Fixed-length copies the compiler unrolls: a one-diameter cell's whole row, or
+            # the first 8 slots of a larger cell's, then any further members.
+            if cap == 4:
+                for s in range(4):
+                    near[nb + s] = cells[row, 1 + s]
+            else:
+                for s in range(8):
+                    near[nb + s] = cells[row, 1 + s]
+                for s in range(8, cells[row, 0]):
                     near[nb + s] = cells[row, 1 + s]
             nb += cells[row, 0]
     if d.shape[0] >= PREFETCH_FROM_N:
