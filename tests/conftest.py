@@ -21,11 +21,11 @@ def run_snakemake(work, *args, configs=("config/ci.yaml",), timeout=1200):
 
 @pytest.fixture(scope="session")
 def ci_results(tmp_path_factory):
-    """The reduced pipeline (config/ci.yaml: every figure, the claims and the manuscript's
-    numbers) run once, in a copy of the working tree, for the end-to-end tests (marker
-    `pipeline`). Tests that change it take a copy (`ci_copy`)."""
+    """The reduced pipeline (config/ci.yaml: every figure, the claims, the manuscript's
+    numbers and the movies) run once, in a copy of the working tree, for the end-to-end tests
+    (marker `pipeline`). Tests that change it take a copy (`ci_copy`)."""
     work = copy_working_tree(tmp_path_factory.mktemp("ci"))
-    result = run_snakemake(work, "all", "results/paper/numbers.tex", "--cores", "2")
+    result = run_snakemake(work, "all", "movies", "results/paper/numbers.tex", "--cores", "2")
     assert result.returncode == 0, result.stderr[-3000:]
     return work
 

@@ -1,6 +1,6 @@
 """The HTML report (`snakemake --report`) of the reduced pipeline, opened in a real browser
 (headless Chromium, driven by Playwright): the landing page tells what was found, with the
-verdict counts of claims.csv, and the claims table and every figure are in it. Read from the
+verdict counts of claims.csv, and the claims table, every figure and every movie are in it. Read from the
 rendered page, not the HTML source. Needs /usr/bin/chromium (Debian's package chromium;
 .ci/run installs it)."""
 
@@ -29,7 +29,7 @@ def page(ci_results):
 
     assert shutil.which(CHROMIUM), f"{CHROMIUM} missing: apt-get install chromium"
     report = ci_results / "report.html"
-    result = run_snakemake(ci_results, "--report", str(report))
+    result = run_snakemake(ci_results, "--report", str(report), "all", "movies")
     assert result.returncode == 0, result.stderr[-3000:]
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS)
@@ -61,3 +61,17 @@ def test_the_claims_table_and_every_figure_are_in_the_report(page, tmp_path):
     assert not missing, missing
     page.screenshot(path=str(tmp_path / "figures.png"))
     assert Path(tmp_path / "figures.png").stat().st_size > 10_000
+
+
+def test_every_movie_plays_in_the_report(page, ci_results):
+    scenes = sorted(p.stem for p in (ci_results / "results/movies").glob("*.mp4"))
+    assert len(scenes) == 6  # paper scene, control and a rotating scene of both readings
+    page.get_by_text("Movies", exact=True).first.click()
+    page.wait_for_selector(f"text={scenes[-1]}")
+    text = page.inner_text("body")
+    assert all(scene in text for scene in scenes), text[:2000]
+    page.get_by_text(scenes[0], exact=True).first.click()
+    # The movie's page, shown in place: a video element with the MP4 in it.
+    frame = page.wait_for_selector("iframe")
+    video = frame.content_frame().wait_for_selector("video")
+    assert video.evaluate("v => v.querySelector('source').src.startsWith('data:video/mp4')")

@@ -2,7 +2,7 @@
 # paper scene and of the elastic control of each reading, and of its first rotating scene,
 # from movie scenes that record a snapshot every movies.every_per_disk collisions per disk
 # (edmd.pipeline.scenes.movie_scenes: derived like the controls, so an edited paper scene
-# moves its movie too). Drawn by edmd.plots.movie; in the HTML report under "Movies".
+# moves its movie too). Drawn by edmd.plots.movie; played in the HTML report under "Movies".
 
 from edmd.pipeline.config import check_scene
 
@@ -27,7 +27,7 @@ MOVIES = {name.removeprefix("movie_"): name for name in MOVIE_SCENES}
 def movie_files():
     if MOVIE_ERROR:
         raise WorkflowError(MOVIE_ERROR)
-    return [f"results/movies/{scene}.mp4" for scene in MOVIES]
+    return [f"results/movies/{scene}.{ext}" for scene in MOVIES for ext in ("mp4", "html")]
 
 
 rule movie:
@@ -35,8 +35,10 @@ rule movie:
         run=lambda wildcards: run_files(MOVIES[wildcards.scene])[0],
         code=code_of("movie.py"),
     output:
-        report(
-            "results/movies/{scene}.mp4",
+        mp4="results/movies/{scene}.mp4",
+        # The report shows HTML in place (an MP4 only as a download): a page that plays it.
+        page=report(
+            "results/movies/{scene}.html",
             caption="../report/movie.rst",
             category="Movies",
             labels={"scene": "{scene}"},
