@@ -323,3 +323,38 @@ def test_no_panel_label_collides_with_a_title_or_tick_label(tmp_path):
         save(fig, tmp_path / f"{name}.png")
         assert not _panel_label_clashes(fig), name
         plt.close(fig)
+
+
+@pytest.mark.parametrize("key, value, words", [
+    ("count_walls", True, ["$n_{col}$ (disk-disk and wall collisions)"]),
+    ("count_walls", False, ["$n_{col}$ (disk-disk collisions)"]),
+])
+def test_labels_name_what_was_computed(key, value, words):
+    """A parameter that changes what a number means reaches the labels of the figures that
+    show it: what n_col counts (count_walls) on every n_col axis."""
+    import matplotlib.pyplot as plt
+
+    info = dict(INFO, **{key: value})
+    figures = _figures(np.random.default_rng(2), info=info, control=dict(CONTROL, **{key: value}))
+    shown = {name: " ".join(t.get_text() for t in fig.findobj(
+        match=lambda a: hasattr(a, "get_text"))) for name, fig in figures.items()}
+    for name in ("energy", "scaled", "rotation"):
+        for word in words:
+            assert word in shown[name], (name, word)
+    for fig in figures.values():
+        plt.close(fig)
+
+
+def test_fig_s2_states_the_transient_of_every_run_it_shows():
+    """Was: the paper scene's transient, whatever the rotating scenes ran."""
+    import matplotlib.pyplot as plt
+
+    from edmd.plots import figure_text
+    from edmd.plots import rotation as rotation_module
+
+    fig = _rotation_figure(np.random.default_rng(3))
+    assert "transient 100, 1000 collisions observed" in figure_text(fig)
+    plt.close(fig)
+    rows = dict(eddies=[dict(info=dict(INFO, transient=100)),
+                        dict(info=dict(INFO, transient=5120))])
+    assert rotation_module._lengths([rows]) == "transient 100 / 5120, 1000 collisions observed"
