@@ -151,6 +151,8 @@ def test_a_valid_file_of_another_scene_is_refused_naming_it(ci_copy):
     assert ("edmd: results/runs/paper_tight/seed1.h5: not a run of scene paper_tight "
             "(geometry 'literal' in it, 'tight' asked") in result.stderr, result.stderr[-3000:]
 
+
+def test_an_analysis_array_of_another_scene_is_refused_naming_it(ci_copy):
     analysis = ci_copy / "results/analysis"
     (analysis / "paper_tight/pdf.npz").write_bytes(
         (analysis / "paper_literal/pdf.npz").read_bytes())
