@@ -99,17 +99,22 @@ def test_lock_is_exclusive_within_a_process_too(tmp_path):
         pass
 
 
-def test_a_checkpoint_of_another_run_is_refused_and_left_in_place(tmp_path):
-    """Was: silently ignored, then deleted."""
+def checkpoint_of(spec, collisions, path, keep=False):
+    """A checkpoint of `spec` after `collisions` (with keep, also the simulation)."""
     from edmd.sim import geometry
     from edmd.sim.engine import Simulation
 
-    other = RunSpec(collisions=200000, seed=2, segment_collisions=1000)
-    sim = Simulation(other, *geometry.initial_state(other))
+    sim = Simulation(spec, *geometry.initial_state(spec))
     sim.start()
-    sim.run_to(2000, stop_at_boundary=True)
-    checkpoint = tmp_path / "c.checkpoint"
-    sim.save_checkpoint(checkpoint)
+    sim.run_to(collisions, stop_at_boundary=True)
+    sim.save_checkpoint(path)
+    return (sim, path) if keep else path
+
+
+def test_a_checkpoint_of_another_run_is_refused_and_left_in_place(tmp_path):
+    """Was: silently ignored, then deleted."""
+    checkpoint = checkpoint_of(RunSpec(collisions=200000, seed=2, segment_collisions=1000),
+                               2000, tmp_path / "c.checkpoint")
     before = checkpoint.read_bytes()
     line = one_line_error(cli(*SHORT, "--seed", "5", "--out", str(tmp_path / "a.h5"),
                               "--checkpoint", str(checkpoint)),
@@ -297,15 +302,9 @@ def test_a_failed_checkpoint_write_is_reported_once_and_the_run_goes_on(tmp_path
 
 def test_a_checkpoint_write_on_a_full_disk_raises_one_write_error(tmp_path, monkeypatch):
     import edmd.sim.runfile as io
-    from edmd.sim import geometry
-    from edmd.sim.engine import Simulation
 
-    spec = RunSpec(collisions=4000, segment_collisions=1000)
-    sim = Simulation(spec, *geometry.initial_state(spec))
-    sim.start()
-    sim.run_to(4000, stop_at_boundary=True)
-    checkpoint = tmp_path / "c.checkpoint"
-    sim.save_checkpoint(checkpoint)
+    sim, checkpoint = checkpoint_of(RunSpec(collisions=4000, segment_collisions=1000), 4000,
+                                    tmp_path / "c.checkpoint", keep=True)
     before = checkpoint.read_bytes()
 
     def full(self, data, offset):
