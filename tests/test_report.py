@@ -40,6 +40,12 @@ def page(ci_results):
         browser.close()
 
 
+def show(page, category):
+    """The report as opened, then one category of its results (the menu lists them)."""
+    page.goto(page.url.split("#")[0])
+    page.get_by_text(category, exact=True).first.click()
+
+
 def test_the_report_opens_on_what_was_found(page, ci_results):
     text = page.inner_text("body")
     assert "Taguchi & Takayasu (1995), reproduced" in text
@@ -52,9 +58,9 @@ def test_the_report_opens_on_what_was_found(page, ci_results):
 
 
 def test_the_claims_table_and_every_figure_are_in_the_report(page, tmp_path):
-    page.get_by_text("Claims", exact=True).first.click()
+    show(page, "Claims")
     page.wait_for_selector("text=claims.csv")
-    page.get_by_text("Figures", exact=True).first.click()
+    show(page, "Figures")
     page.wait_for_selector(f"text={FIGURES[-1]}")
     text = page.inner_text("body")
     missing = [name for name in FIGURES if name not in text]
@@ -66,12 +72,12 @@ def test_the_claims_table_and_every_figure_are_in_the_report(page, tmp_path):
 def test_every_movie_plays_in_the_report(page, ci_results):
     scenes = sorted(p.stem for p in (ci_results / "results/movies").glob("*.mp4"))
     assert len(scenes) == 6  # paper scene, control and a rotating scene of both readings
-    page.get_by_text("Movies", exact=True).first.click()
+    show(page, "Movies")
     page.wait_for_selector(f"text={scenes[-1]}")
     text = page.inner_text("body")
     assert all(scene in text for scene in scenes), text[:2000]
-    page.get_by_text(scenes[0], exact=True).first.click()
-    # The movie's page, shown in place: a video element with the MP4 in it.
+    # The eye beside a movie shows its page in place: a video element with the MP4 in it.
+    page.locator("tr", has_text=scenes[0]).first.locator("a[iconname=eye]").click()
     frame = page.wait_for_selector("iframe")
     video = frame.content_frame().wait_for_selector("video")
     assert video.evaluate("v => v.querySelector('source').src.startsWith('data:video/mp4')")

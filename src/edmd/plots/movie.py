@@ -332,7 +332,7 @@ class _Movie:
             r"speed $|\tilde v| = |v|\,e^{\epsilon n/2}$")
             + f", in units of the initial rms speed $v_{{rms}}(0)$ = {d['v0']:.4g}"
             + (" (a = 1)" if d["spin"] else ""))
-        lines.append(f"$\\epsilon$ = {d['eps']:.3g} per unit of n_col ({d['eps_from']}); strip: "
+        lines.append(f"$\\epsilon$ = {d['eps'] + 0.0:.3g} per unit of n_col ({d['eps_from']}); strip: "
                      r"$\tilde E = E\,e^{\epsilon n}$")
         if self.fields is not None:
             lines.append(f"arrows: mean displacement per cell ({self.cells[0]} x "
