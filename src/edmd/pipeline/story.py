@@ -76,6 +76,10 @@ def story_rst(claims: list[dict], scenes: dict, readings: dict, figures: list[st
     if movies:
         out.append("- Movies of the runs (disks coloured by their scaled speed): "
                    + ", ".join(f"`{name}`_" for name in movies) + ".")
+    else:
+        out.append("- Movies of the runs (not in the default target): ``snakemake --cores 2 "
+                   "movies``, then ``snakemake --report results/report.html all movies``; "
+                   "they play under Movies.")
     out.append("- Where each claim holds over e, phi and N (the sweeps, not in the default "
                "target): ``snakemake --cores 2 sweeps``, then ``snakemake --report "
                "results/report.html all sweeps``.")
