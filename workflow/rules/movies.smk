@@ -4,31 +4,6 @@
 # (edmd.pipeline.scenes.movie_scenes: derived like the controls, so an edited paper scene
 # moves its movie too). Drawn by edmd.plots.movie; played in the HTML report under "Movies".
 
-from edmd.pipeline.config import check_scene
-
-MOVIE_ERROR = None
-try:
-    MOVIE_SCENES.update(
-        scene_keys.movie_scenes(SCENES, READINGS, config["movies"]["every_per_disk"])
-    )
-    for _name, _scene in MOVIE_SCENES.items():
-        check_scene(
-            _name,
-            _scene,
-            os.path.join(workflow.current_basedir, "../schemas/config.schema.yaml"),
-            ANALYSIS,
-        )
-except ConfigError as err:
-    # Like a bad sweep: it stops only the movies target.
-    MOVIE_ERROR = f"Config error: movies: {err}"
-MOVIES = {name.removeprefix("movie_"): name for name in MOVIE_SCENES}
-
-
-def movie_files():
-    if MOVIE_ERROR:
-        raise WorkflowError(MOVIE_ERROR)
-    return [f"results/movies/{scene}.{ext}" for scene in MOVIES for ext in ("mp4", "html")]
-
 
 rule movie:
     input:
