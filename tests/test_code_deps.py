@@ -126,7 +126,9 @@ def edited(work, module):
 
 def test_editing_the_claims_module_reruns_the_claims(up_to_date):
     """Was: 'Nothing to be done', a stale claims.csv."""
-    assert edited(up_to_date, "src/edmd/pipeline/claims.py") == {"claims": 1, "all": 1}
+    # The claims and the report's story, which states their verdicts.
+    assert edited(up_to_date, "src/edmd/pipeline/claims.py") == {"claims": 1, "story": 1,
+                                                                  "all": 1}
 
 
 def test_editing_an_analysis_module_reruns_its_stages_and_what_follows(up_to_date, every_job):

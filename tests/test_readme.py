@@ -14,7 +14,7 @@ ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text()
 # Every target the README's table names (the report is written by `snakemake --report`,
 # not by a rule, and is not among them).
-TARGETS = ["all", "notebooks", "paper", "benchmarks", "sweeps"]
+TARGETS = ["all", "notebooks", "paper", "benchmarks", "sweeps", "movies"]
 
 
 def expand_braces(pattern: str) -> list[str]:
