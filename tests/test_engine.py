@@ -234,7 +234,7 @@ def test_cell_capacity_holds_the_densest_cells():
     from edmd.sim import kernels as K
     from edmd.sim.engine import Simulation
 
-    assert K.cell_capacity(2.07, 2.03) == 4 and K.cell_capacity(2.9, 2.1) == 8
+    assert K.cell_capacity(2.07, 2.03) == 4 and K.cell_capacity(2.9, 2.1) == 6
     spec = RunSpec(geometry="random", n_disks=4, area_fraction=0.05, collisions=200,
                    count_walls=True)
     # Box 20 x 20: 9 x 9 cells 2.22 wide; four centres 2.05 apart in the corners of the
@@ -250,13 +250,13 @@ def test_cell_capacity_holds_the_densest_cells():
 
 # ------------------------------------------------------------------ cells sized to the density
 def test_cell_side_follows_the_area_fraction():
-    """One-diameter cells from area fraction ~0.25 up (the paper's dense state keeps its
+    """One-diameter cells from area fraction 0.125 up (the paper's dense state keeps its
     grid), larger ones the more dilute the gas; a box keeps at least 3 cells a side."""
     from edmd.sim.engine import Simulation
 
     sides = [geometry.engine_cell_side(256, eta) for eta in (0.01, 0.02, 0.05, 0.1, 0.2)]
-    assert sides == sorted(sides, reverse=True) and 10 < sides[1] < 12
-    for eta in (0.3, 0.45, 0.72):
+    assert sides == sorted(sides, reverse=True) and 6 < sides[1] < 8
+    for eta in (0.13, 0.2, 0.3, 0.45, 0.72):
         assert geometry.engine_cell_side(256, eta) == geometry.MIN_CELL_SIDE
     spec = RunSpec(**PAPER, collisions=10)
     pos, vel, w, h = geometry.initial_state(spec)
@@ -281,7 +281,7 @@ def collision_sequence(spec, cell_side=None):
 
 
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])
-@pytest.mark.parametrize("eta", [0.02, 0.05, 0.1])
+@pytest.mark.parametrize("eta", [0.02, 0.05])
 def test_density_sized_cells_give_the_same_collisions(boundary, eta):
     """Cells several diameters wide in a dilute gas: the same colliding pairs at the same
     times (1e-9 relative) as one-diameter cells. Only round-off differs, and a hard-disk gas
@@ -290,7 +290,7 @@ def test_density_sized_cells_give_the_same_collisions(boundary, eta):
     spec = RunSpec(geometry="random", n_disks=256, area_fraction=eta, boundary=boundary,
                    collisions=200, record_pairs=True, seed=5)
     pairs, times, sim = collision_sequence(spec)
-    assert sim.cell_grid[2] > 3.5  # cells larger than one diameter are in use
+    assert sim.cell_grid[2] > 3.5  # cells well over one diameter are in use
     one_pairs, one_times, _ = collision_sequence(spec, geometry.MIN_CELL_SIDE)
     np.testing.assert_array_equal(pairs, one_pairs)
     np.testing.assert_allclose(times, one_times, rtol=1e-9, atol=0)
@@ -338,7 +338,7 @@ def test_dilute_gas_matches_brute_force(boundary):
                    tangential_restitution=0.5, collisions=100, record_pairs=True, seed=4)
     pos0, vel0, w, h = geometry.initial_state(spec)
     pairs, times, sim = collision_sequence(spec)
-    assert sim.cell_grid[2] > 6
+    assert sim.cell_grid[2] > 5
     if boundary == "walls":
         ref_pairs, x, v = brute_force(pos0, vel0, w, h, 0.5, 1.0, spec.collisions)
         ref_pairs = np.sort(ref_pairs, axis=1)

@@ -13,7 +13,7 @@ import time
 import numpy as np
 
 from edmd.sim import kernels as K
-from edmd.sim.geometry import area_fraction, cell_grid, engine_cell_side
+from edmd.sim.geometry import MIN_CELL_SIDE, area_fraction, cell_grid, engine_cell_side
 from edmd.sim.spec import RunSpec, SpecError
 
 
@@ -44,11 +44,12 @@ class Simulation:
         self.width, self.height = float(width), float(height)
         periodic = spec.boundary == "periodic"
         # Cells sized to the density (geometry.engine_cell_side) unless `cell_side` is given
-        # (tests and benchmarks); the run's trajectory does not depend on it.
+        # (tests, benchmarks); the trajectory depends on it only in round-off.
         if cell_side is None:
             cell_side = engine_cell_side(n, area_fraction(n, width, height))
         ncx, ncy, cw, ch = cell_grid(width, height, cell_side)
-        self.cell_side = float(cell_side)  # asked for; the grid's cells are cw x ch
+        # Plain numbers, not arrays: checkpoints hold the arrays (save_checkpoint).
+        self.cell_side = max(float(cell_side), MIN_CELL_SIDE)  # the least side asked for
         self.cell_grid = (ncx, ncy, float(cw), float(ch))  # columns, rows, cell size
         if periodic and (ncx < 3 or ncy < 3):
             raise SpecError("boundary = 'periodic' needs a box at least 6 disk radii wide "

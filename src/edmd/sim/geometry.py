@@ -51,20 +51,23 @@ def cell_grid(width: float, height: float,
     return ncx, ncy, width / ncx, height / ncy
 
 
-# Cell side in a dilute gas: CELL_SIDE_FACTOR * area_fraction^(-2/3) radii. Per collision a
-# gas crosses about 1.4 / (area_fraction * side) cells and each prediction tests about
-# 2.9 area_fraction side^2 candidates; their product is least near side ~ area_fraction^(-2/3).
-# The factor was measured (docs/performance.md, "Cells sized to the density"): the best
-# sides were 11-14 at area fraction 0.02, 6-8 at 0.05, 4 at 0.1, the same at N = 256 and
-# 4096; from about 0.25 up one diameter is best.
-CELL_SIDE_FACTOR = 0.8
+# Cell side in a dilute gas: CELL_SIDE_FACTOR * area_fraction^(-2/3) radii, one diameter
+# from area fraction 0.125 up. A homogeneous gas crosses about 1.4 / (area_fraction * side)
+# cells per collision and a prediction tests about 2.9 area_fraction side^2 candidates; the
+# cost of both is least near side ~ area_fraction^(-2/3). Measured (docs/performance.md,
+# "Cells sized to the density"): a homogeneous gas runs fastest at factor ~0.8 (side 11-14
+# at 0.02, 6-8 at 0.05), at N = 256 and 4096 alike; a dissipative gas in a large box
+# clusters, and its collisions, in the clusters, want smaller cells (2-2.75 at 0.05, one
+# diameter at 0.1). 0.5 keeps most of the first gain and little of the second loss.
+CELL_SIDE_FACTOR = 0.5
 
 
 def engine_cell_side(n: int, area_fraction: float) -> float:
-    """The engine's cell side for N disks at an area fraction (the rate does not depend on N
-    at a given area fraction). Larger cells mean fewer cell crossings per collision but
-    more candidate pairs per prediction; trajectories do not depend on the choice beyond
-    round-off."""
+    """The engine's cell side for N disks at an area fraction. N does not enter: a
+    homogeneous gas ran fastest at the same side at N = 256 and 4096 (what a large box
+    changes is whether a dissipative gas clusters, which depends on e and on the run's age
+    too). Larger cells mean fewer cell crossings per collision but more candidate pairs per
+    prediction; trajectories do not depend on the choice beyond round-off."""
     if area_fraction <= 0.0:
         return MIN_CELL_SIDE
     return max(MIN_CELL_SIDE, CELL_SIDE_FACTOR * area_fraction ** (-2.0 / 3.0))

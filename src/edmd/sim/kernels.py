@@ -50,28 +50,25 @@ CELL_FULL = 5  # more disk centres in one cell than it can hold: the disks overl
 
 # Cell grid: row c of the int32 array `cells` is [count, member, ..., member], with room
 # for cell_capacity(...) members. A prediction copies the 3x3 block's rows into the
-# scratch list `near` (of near_size(capacity)) and advances by each count; in the usual
-# one-diameter cells the rows are copied whole, so no branch depends on how many disks a
-# cell holds (with linked lists every cell's loop exit was a coin flip the CPU
-# mispredicted; gathering made N = 256 12% faster).
+# scratch list `near` (of near_size(capacity)) and advances by each count, so no branch
+# depends on how many disks a cell holds (with linked lists every cell's loop exit was a
+# coin flip the CPU mispredicted; gathering made N = 256 12% faster).
 def cell_capacity(cw, ch):
     """Most non-overlapping disk centres a cw x ch cell can hold, with a margin for
     round-off at contact. Two centres in a square of side below sqrt(2) a are closer than
     2a, so a grid of such squares over the cell bounds the count (4 in cells narrower than
     2 sqrt(2) a, the usual case, and a short row keeps the grid small at large N); in large
     cells the disks' area is the tighter bound: they lie in the cell grown by a on each
-    side, so count < (cw + 2a)(ch + 2a) / (pi a^2). Rows of more than 4 slots get at least
-    8, the length a prediction copies at once."""
+    side, so count < (cw + 2a)(ch + 2a) / (pi a^2)."""
     square = math.sqrt(2.0) * (1.0 - 1e-6)
     squares = (int(cw / square) + 1) * (int(ch / square) + 1)
     area = int((cw + 2.0 + 1e-6) * (ch + 2.0 + 1e-6) / math.pi)
-    bound = min(squares, area)
-    return 4 if bound <= 4 else max(bound, 8)  # rows past 4 slots have 8 (nearest_in_block)
+    return min(squares, area)
 
 
 def near_size(capacity):
-    """Length of `near`: the 3x3 block's members; a prediction copies rows in fixed lengths
-    (4 or 8 slots), so the ninth copy may write past the last member."""
+    """Length of `near`: the 3x3 block's members; a prediction copies 4 slots of each row
+    at once, so the ninth copy may write past the last member."""
     return 9 * capacity
 
 
@@ -317,24 +314,36 @@ def pair_time(dx, dy, dvx, dvy):
 def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, kind, partner):
     """Earliest collision with the members of the 3x3 block around cell (cx, cy), no
     periodic image involved (cells beyond a wall are skipped). The members are first
-    gathered into `near` (in one-diameter cells each row copied whole and the fill advanced
-    by its count, so the only data-dependent loop exit is the last one)."""
+    gathered into `near`, the first 4 slots of each cell's row copied whole and the fill
+    advanced by its count, so the only data-dependent loop exit is the last one. Cells
+    wider than 2 sqrt(2) a have more slots but, in a gas dilute enough for them, rarely
+    more than 4 members: any further ones follow in a second pass (a per-row loop for
+    them made a prediction 8% slower)."""
     nb = 0
-    cap = cells.shape[1] - 1
-    for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
-        for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
-            row = ky * ncx + kx
-            # Fixed-length copies the compiler unrolls: a one-diameter cell's whole row, or
-            # the first 8 slots of a larger cell's, then any further members.
-            if cap == 4:
+    if cells.shape[1] == 5:  # 4 slots (cells narrower than 2 sqrt(2) a): the whole row
+        for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                row = ky * ncx + kx
                 for s in range(4):
                     near[nb + s] = cells[row, 1 + s]
-            else:
-                for s in range(8):
+                nb += cells[row, 0]
+    else:
+        most = 0
+        for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
+            for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                row = ky * ncx + kx
+                for s in range(4):
                     near[nb + s] = cells[row, 1 + s]
-                for s in range(8, cells[row, 0]):
-                    near[nb + s] = cells[row, 1 + s]
-            nb += cells[row, 0]
+                count = cells[row, 0]
+                nb += min(count, 4)
+                most = max(most, count)
+        if most > 4:
+            for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
+                for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
+                    row = ky * ncx + kx
+                    for s in range(4, cells[row, 0]):
+                        near[nb] = cells[row, 1 + s]
+                        nb += 1
     if d.shape[0] >= PREFETCH_FROM_N:
         for k in range(nb):
             prefetch(d, near[k])
