@@ -138,7 +138,7 @@ rule sweep_summary:
         "../scripts/sweep_summary.py"
 
 
-# Where a sweep's time went: per job, the wall time (usage TSV) against the simulation
+# Where a sweep's time went: per job, the wall time (its benchmark: record) against the simulation
 # and analysis time measured inside the job (timing.csv); the rest is per-job overhead.
 rule sweep_benchmark:
     input:

@@ -1,5 +1,5 @@
-"""Benchmark 4: wall time of the pipeline split by rule, from the usage TSV each job of the
-default target (Snakemake's benchmark: directive: s, cpu_time, max_rss)."""
+"""Benchmark 4: wall time of the pipeline split by rule, from the record Snakemake's
+benchmark: directive writes of each job of the default target (s, cpu_time, max_rss)."""
 
 import math
 

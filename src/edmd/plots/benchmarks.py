@@ -175,7 +175,7 @@ def stress_figure(rows, summary):
 
 
 def pipeline_figure(rows):
-    """Wall and CPU seconds per rule (summed over its jobs), from the jobs' usage TSVs."""
+    """Wall and CPU seconds per rule (summed over its jobs), from the jobs' benchmark: records."""
     plt = use_style()
     rules = sorted({r["rule"] for r in rows},
                    key=lambda k: -sum(r["wall_s"] for r in rows if r["rule"] == k))
