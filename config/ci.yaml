@@ -79,3 +79,6 @@ sweeps:
     per_disk: [transient, collisions, observables.energy.stride, observables.snapshots.every,
                observables.traces.every]
     jobs: 1
+    precision: {kurtosis_normalised: 0.3}
+    max_seeds: 12
+    equal_cooling: true

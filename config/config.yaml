@@ -94,7 +94,10 @@ sweeps:
     per_disk: [transient]
     jobs: 6
   # N = 256 ... 16384 at phi = 1.1, e = 0.5 and its control, both readings, the paper's
-  # protocol in collisions per disk (transient 20, observation 40, snapshots every N).
+  # protocol in collisions per disk (transient 20, observation 40, snapshots every N), and
+  # each inelastic N again over the same energy decay as N = 256 (equal_cooling). The
+  # scene's 10 seeds are a first round: each point then runs the seeds its kurtosis needs
+  # for a standard error of 0.1, at most max_seeds.
   size:
     base: paper_tight
     points: [{lx: 16, ly: 16}, {lx: 32, ly: 32}, {lx: 64, ly: 64}, {lx: 128, ly: 128}]
@@ -104,3 +107,6 @@ sweeps:
     per_disk: [transient, collisions, observables.energy.stride, observables.snapshots.every,
                observables.traces.every]
     jobs: 4
+    precision: {kurtosis_normalised: 0.1}
+    max_seeds: 80
+    equal_cooling: true

@@ -3,8 +3,10 @@
 # read. The sweeps are not in the default target: a bad sweep stops, before any job, only
 # the targets that need it (sweeps, paper), with its one-line message.
 
+from edmd.pipeline.files import read_table
 from edmd.pipeline.sweep_plan import (
     SweepPlan,
+    cooling_pairs,
     expand_sweeps,
     is_elastic,
     job_batches,
@@ -92,10 +94,54 @@ def sweep_points(sweep):
     return out
 
 
-def sweep_job_dirs(sweep):
-    """The job folders holding a sweep's points (some may belong to an earlier sweep)."""
-    jobs = {SCENE_JOB[p.scene] for p in SWEEP_PLAN.points[sweep] if not p.reused}
-    return sorted(sweep_job_dir(s, j) for s, j in jobs)
+def sweep_jobs(sweep):
+    """(sweep, job) of the jobs holding a sweep's points (some may be an earlier sweep's)."""
+    return sorted({SCENE_JOB[p.scene] for p in SWEEP_PLAN.points[sweep] if not p.reused})
+
+
+def sweep_more_dir(sweep, job):
+    """The seeds a first-round job's points need beyond it (sweeps.<name>.precision)."""
+    return f"{SWEEPS}/{sweep}/{job}_more"
+
+
+def sweep_result_dirs(sweep):
+    """The folders of a sweep's rows: each first-round job, then, where its precision asked
+    for more seeds (its seeds.csv, known once it ran: a checkpoint), the job adding them."""
+    dirs = []
+    for s, job in sweep_jobs(sweep):
+        first = checkpoints.sweep_batch.get(sweep=s, job=job).output.job
+        dirs.append(first)
+        sizes = read_table(os.path.join(first, "seeds.csv"))
+        if any(row["seeds"] > row["first_round"] for row in sizes):
+            dirs.append(sweep_more_dir(s, job))
+    return dirs
+
+
+# Equal cooling (sweeps.<name>.equal_cooling): {sweep: {point scene: reference scene}}.
+COOLING = {
+    sweep: cooling_pairs(SWEEP_PLAN, sweep, {**SCENES, **SWEEP_PLAN.scenes})
+    for sweep, cfg in config["sweeps"].items()
+    if cfg.get("equal_cooling") and sweep in SWEEP_PLAN.points
+}
+
+
+def cooling_dir(sweep, scene):
+    return f"{SWEEPS}/{sweep}/cooling/{scene}"
+
+
+def cooling_dirs(sweep):
+    return [cooling_dir(sweep, scene) for scene in COOLING.get(sweep, {})]
+
+
+def dissipation_inputs(wildcards):
+    """What holds eps of a sweep's points: the paper's table (if the sweep reuses its
+    scenes) and the sweep's folders (their dissipation.csv; later folders win)."""
+    sweep = wildcards.sweep
+    paper = SWEEP_PLAN.scene_names(sweep, True)
+    return dict(
+        paper=[stage_table("dissipation")] if paper else [],
+        folders=sweep_result_dirs(sweep),
+    )
 
 
 def sweep_reused_snapshots(sweep):
@@ -110,7 +156,7 @@ def sweep_reused_snapshots(sweep):
 
 def sweep_table_inputs(wildcards):
     sweep = wildcards.sweep
-    inputs = {"jobs": sweep_job_dirs(sweep)}
+    inputs = {"jobs": sweep_result_dirs(sweep), "cooling": cooling_dirs(sweep)}
     if SWEEP_PLAN.scene_names(sweep, reused=True):
         inputs.update({f"paper_{k}": stage_table(k) for k in STAGE_TABLES})
         for scene in sweep_reused_snapshots(sweep):

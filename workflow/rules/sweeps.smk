@@ -8,7 +8,7 @@
 # and stage would pay its imports and the JIT thousands of times.
 
 
-rule sweep_batch:
+checkpoint sweep_batch:
     input:
         code=code_of("sweep_batch.py"),
     output:
@@ -39,8 +39,87 @@ rule sweep_batch:
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"
         ],
+        precision=lambda wildcards: config["sweeps"][wildcards.sweep].get("precision", {}),
+        max_seeds=lambda wildcards: config["sweeps"][wildcards.sweep]["max_seeds"],
     script:
         "../scripts/sweep_batch.py"
+
+
+# The seeds a precision asks for beyond the first round (sweeps.<name>.precision): one job
+# per first-round job with a point that needs more, known once that job ran.
+rule sweep_more:
+    input:
+        job=sweep_job_dir("{sweep}", "{job}"),
+        code=code_of("sweep_more.py"),
+    output:
+        job=directory(sweep_more_dir("{sweep}", "{job}")),
+    log:
+        f"{LOGS}/sweeps/{{sweep}}/{{job}}_more.log",
+    benchmark:
+        benchmark_tsv("sweep_more", "{sweep}/{job}")
+    wildcard_constraints:
+        sweep=SWEEP_NAMES,
+        job=r"job\d+",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        # Minutes: as a first-round job at the most seeds (max_seeds) of its points.
+        runtime=lambda wildcards: 10
+        + math.ceil(
+            sum(sweep_cost(s) for s in SWEEP_JOBS[wildcards.sweep][wildcards.job])
+            * config["sweeps"][wildcards.sweep]["max_seeds"]
+            / min(scene_config(s)["seeds"] for s in SWEEP_JOBS[wildcards.sweep][wildcards.job])
+            / 1e6
+        ),
+        mem_mb=4000,
+    params:
+        points=lambda wildcards: {
+            scene: sweep_point(wildcards.sweep, scene)
+            for scene in SWEEP_JOBS[wildcards.sweep][wildcards.job]
+        },
+        disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
+            "disks_per_cell"
+        ],
+        precision=lambda wildcards: config["sweeps"][wildcards.sweep]["precision"],
+        max_seeds=lambda wildcards: config["sweeps"][wildcards.sweep]["max_seeds"],
+    script:
+        "../scripts/sweep_more.py"
+
+
+# A point of a sweep over N observed over the same energy decay as its point at the base's N
+# (sweeps.<name>.equal_cooling): its lengths from both points' measured eps.
+rule sweep_cooling:
+    input:
+        unpack(dissipation_inputs),
+        code=code_of("sweep_cooling.py"),
+    output:
+        job=directory(cooling_dir("{sweep}", "{scene}")),
+    log:
+        f"{LOGS}/sweeps/{{sweep}}/cooling_{{scene}}.log",
+    benchmark:
+        benchmark_tsv("sweep_cooling", "{sweep}/{scene}")
+    wildcard_constraints:
+        sweep=SWEEP_NAMES,
+        scene="|".join(s for pairs in COOLING.values() for s in pairs) or "(?!)",
+    conda:
+        "../envs/edmd.yaml"
+    resources:
+        runtime=lambda wildcards: 10 + math.ceil(30 * sweep_cost(wildcards.scene) / 1e6),
+        mem_mb=4000,
+    params:
+        source=lambda wildcards: wildcards.scene,
+        reference=lambda wildcards: COOLING[wildcards.sweep][wildcards.scene],
+        name=lambda wildcards: f"{wildcards.scene}_cool",
+        scene=lambda wildcards: scene_config(wildcards.scene),
+        lengths=lambda wildcards: SWEEP_PLAN.per_disk[wildcards.sweep],
+        analysis=lambda wildcards: sweep_point(wildcards.sweep, wildcards.scene)[
+            "analysis"
+        ],
+        disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
+            "disks_per_cell"
+        ],
+    script:
+        "../scripts/sweep_cooling.py"
 
 
 rule sweep_table:
@@ -67,6 +146,8 @@ rule sweep_table:
             for scene in sweep_reused_snapshots(wildcards.sweep)
         },
         thresholds=config["claims"],
+        precision=lambda wildcards: config["sweeps"][wildcards.sweep].get("precision", {}),
+        cooling=lambda wildcards: COOLING.get(wildcards.sweep, {}),
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"
         ],
@@ -134,6 +215,7 @@ rule sweep_summary:
     params:
         sweeps=list(SWEEP_PLAN.points),
         paper_scenes=SWEEP_PAPER_SCENES,
+        sigmas=config["claims"]["sigmas"],
     script:
         "../scripts/sweep_summary.py"
 
@@ -185,5 +267,6 @@ rule sweep_paper:
     params:
         sweeps=list(SWEEP_PLAN.points),
         figures=sweep_figure_names(),
+        sigmas=config["claims"]["sigmas"],
     script:
         "../scripts/sweep_paper.py"

@@ -97,6 +97,25 @@ properties:
           maximum: 1000000
           default: 16
           description: cell size of the clustering measure (mean disks per cell)
+        precision:
+          type: object
+          additionalProperties: {type: number, exclusiveMinimum: 0}
+          description: >
+            measure of the sweep table -> the standard error it needs; the scene's `seeds`
+            are then a first round, and each point runs as many seeds as its first-round
+            scatter asks for (up to max_seeds)
+        max_seeds:
+          type: integer
+          minimum: 2
+          maximum: 100000
+          default: 100
+          description: the most seeds a point runs for its precision
+        equal_cooling:
+          type: boolean
+          default: false
+          description: >
+            a sweep over N also observes each inelastic point over the same energy decay as
+            its point at the base's N: lengths per disk times (eps N)_base / (eps N)
 
   analysis:
     type: object

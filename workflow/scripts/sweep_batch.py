@@ -1,13 +1,15 @@
-"""Simulate and analyse one job's points of a sweep, in one process.
+"""Simulate and analyse one job's points of a sweep, in one process (the first round).
 
-The same code as the paper's scenes, batched: each point is simulated by edmd.simulate (as
-workflow/scripts/simulate.py does) into run files of the usual layout (edmd.sim.runfile) and
-analysed by the stage functions the analysis rules call (edmd.pipeline.stages), with the
-same settings and null seeds. A point's run files live in a scratch folder that is removed
-once its rows are written: the sweep keeps only tables (one row per point and stage, in the
-columns of results/tables/<stage>.csv), and a job pays its imports and JIT once.
-timing.csv records where the job's time went (imports and compilation vs simulation and
-analysis), the input of the sweep benchmark.
+Each point is simulated and analysed as the paper's scenes are (edmd.pipeline.sweep_runs).
+A point's run files live in a scratch folder that is removed once its rows are written: the
+sweep keeps only tables (one row per point and stage, in the columns of
+results/tables/<stage>.csv), and a job pays its imports and JIT once.
+
+With `precision:` the first round's errors size each point's ensemble
+(edmd.pipeline.precision.ensemble_size); seeds.csv says how many seeds each point runs, and
+a point that needs more keeps its run files under runs/<scene>/ for the job that adds them
+(workflow/scripts/sweep_more.py). timing.csv records where the job's time went (imports and
+compilation vs simulation and analysis), the input of the sweep benchmark.
 """
 
 import time
@@ -20,39 +22,16 @@ import tempfile  # noqa: E402
 from contextlib import redirect_stdout  # noqa: E402
 
 from edmd import simulate  # noqa: E402
-from edmd.pipeline import stages  # noqa: E402
 from edmd.pipeline.files import write_csv  # noqa: E402
+from edmd.pipeline.precision import ensemble_size  # noqa: E402
+from edmd.pipeline.sweep_runs import (  # noqa: E402
+    STAGES,
+    analyse_point,
+    errors_of,
+    own_measures,
+    simulate_seeds,
+)
 from edmd.sim.spec import RunSpec  # noqa: E402
-
-STAGES = ("dissipation", "energy_spectrum", "velocity_pdf", "displacement_field",
-          "single_disk_spectrum")
-
-
-def analyse_point(point, files, scratch, disks_per_cell) -> tuple[dict, dict | None]:
-    """({stage: table row}, clustering row or None) of one point whose run files (ordered by
-    seed) are `files`: the stages the analysis rules (workflow/rules/analyse.smk) run for a
-    scene recording these observables, and the clustering measure of its snapshots."""
-    info, obs, a = point["info"], point["observables"], point["analysis"]
-    inputs = dict(runs=files, series=os.path.join(scratch, "energy.npz"))
-    settings = dict(dissipation=a["dissipation"], energy_spectrum=a["spectrum"],
-                    velocity_pdf=a["pdf"], displacement_field=a["displacement"],
-                    single_disk_spectrum=a["lorentzian"],
-                    clustering=dict(disks_per_cell=disks_per_cell))
-    wanted = dict(dissipation="energy" in obs,
-                  energy_spectrum="energy" in obs and not point["elastic"],
-                  velocity_pdf="energy" in obs and "snapshots" in obs,
-                  displacement_field="snapshots" in obs,
-                  single_disk_spectrum="energy" in obs and "traces" in obs,
-                  clustering="snapshots" in obs)
-    out = {}
-    for stage, needed in wanted.items():
-        if needed:
-            params = dict(settings[stage], info=info, spec=point["spec"])
-            results = stages.STAGES[stage](inputs, params)
-            if stage == "dissipation":  # the energy series the later stages read
-                stages.write(results, dict(series=inputs["series"]))
-            out[stage] = results["row"][0]
-    return {k: v for k, v in out.items() if k != "clustering"}, out.get("clustering")
 
 
 def main(snakemake):
@@ -60,7 +39,7 @@ def main(snakemake):
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)
     tables = {name: [] for name in STAGES}
-    clustering, timing = [], []
+    clustering, timing, sizes = [], [], []
     with open(snakemake.log[0], "w") as log, redirect_stdout(log):
         # Compile (or load) the kernels once, on a tiny run: counted as overhead.
         simulate(RunSpec.from_dict(dict(lx=4, ly=4, collisions=200)))
@@ -68,21 +47,25 @@ def main(snakemake):
         for scene, point in p.points.items():
             scratch = tempfile.mkdtemp(prefix=f"edmd-{scene}.")
             try:
-                runs = os.path.join(scratch, scene)
-                os.makedirs(runs)
                 t0 = time.perf_counter()
-                collisions = 0
-                for seed in point["seeds"]:
-                    spec = RunSpec.from_dict({**point["spec"], "seed": seed})
-                    simulate(spec, out=os.path.join(runs, f"seed{seed}.h5"))
-                    collisions += spec.collisions
+                files, collisions = simulate_seeds(point, point["seeds"],
+                                                   os.path.join(scratch, scene))
                 t1 = time.perf_counter()
-                files = [os.path.join(runs, f"seed{seed}.h5") for seed in point["seeds"]]
-                stages_rows, cluster = analyse_point(point, files, scratch, p.disks_per_cell)
-                for stage, row in stages_rows.items():
+                rows, cluster = analyse_point(point, files, scratch, p.disks_per_cell)
+                for stage, row in rows.items():
                     tables[stage].append(row)
                 if cluster:
                     clustering.append(cluster)
+                first = len(point["seeds"])
+                size = dict(seeds=first, needed=first, limiting=None)
+                if p.precision:
+                    errors = errors_of(own_measures(scene, point, rows, cluster))
+                    size = ensemble_size(errors, first, p.precision, p.max_seeds)
+                    if size["seeds"] > first:  # the next round analyses these with its own
+                        shutil.move(os.path.join(scratch, scene),
+                                    os.path.join(out, "runs", scene))
+                sizes.append(dict(scene=scene, first_round=first, seeds=size["seeds"],
+                                  needed=size["needed"], limiting=size["limiting"] or ""))
                 t2 = time.perf_counter()
             finally:
                 shutil.rmtree(scratch, ignore_errors=True)
@@ -90,11 +73,13 @@ def main(snakemake):
                                collisions=collisions, simulate_s=t1 - t0, analyse_s=t2 - t1,
                                overhead_s=0.0))
             print(f"{scene}: {collisions} collisions in {t1 - t0:.2f} s, analysis "
-                  f"{t2 - t1:.2f} s", file=log, flush=True)
+                  f"{t2 - t1:.2f} s; seeds {sizes[-1]['seeds']} (needed "
+                  f"{sizes[-1]['needed']})", file=log, flush=True)
         # A stage no point of the job has gets an empty table.
         for stage, rows in tables.items():
             write_csv(os.path.join(out, f"{stage}.csv"), rows)
         write_csv(os.path.join(out, "clustering.csv"), clustering)
+        write_csv(os.path.join(out, "seeds.csv"), sizes)
         end = time.perf_counter()
         work = sum(t["simulate_s"] + t["analyse_s"] for t in timing)
         # The job's own cost: imports and compilation, then writing the tables.

@@ -43,7 +43,7 @@ def main(snakemake):
         r"eddy measure against the longest box side over half the critical length $L_c$ of "
         r"the shear instability (dashed: predicted onset).")
     with open(snakemake.output[0], "w") as f:
-        f.write(latex_section(by_sweep, stats, figures))
+        f.write(latex_section(by_sweep, stats, figures, snakemake.params.sigmas))
 
 
 if "snakemake" in globals():

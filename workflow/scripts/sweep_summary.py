@@ -13,7 +13,7 @@ def main(snakemake):
     by_sweep = {sweep: read_table(path)
                 for sweep, path in zip(snakemake.params.sweeps, as_list(snakemake.input.tables))}
     with open(snakemake.output.claims_map, "w") as f:
-        f.write(claims_map_markdown(by_sweep))
+        f.write(claims_map_markdown(by_sweep, snakemake.params.sigmas))
     pts = {sweep: points(rows) for sweep, rows in by_sweep.items()}
     # Mechanism of the drift and the kurtosis: the (e, phi) sweep(s) at one N; the eddies
     # against the instability length: every sweep.

@@ -10,7 +10,9 @@ import math
 from collections import defaultdict
 
 
-from edmd.pipeline.claims import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED
+from edmd.pipeline.claims import INCONCLUSIVE, NOT_REPRODUCED, REPRODUCED, combined
+from edmd.pipeline.precision import size_or_age, trend, trend_sentence
+from edmd.pipeline.sweep_table import COLLISIONS, COOLING
 
 CLAIMS = {
     "exponential": "E decays exponentially, one rate eps (Fig. 2)",
@@ -23,7 +25,10 @@ CLAIMS = {
     "lorentzian": "single-disk spectrum Lorentzian, same as at e = 1",
 }
 SYMBOL = {REPRODUCED: "R", NOT_REPRODUCED: "N", INCONCLUSIVE: "?"}
-KEY = ("sweep", "scene", "geometry", "phi", "e", "n_disks", "transient_per_disk", "seeds")
+KEY = ("sweep", "scene", "geometry", "phi", "e", "n_disks", "transient_per_disk", "seeds",
+       "family", "log_drop", "cooling_factor")
+# The measure whose size dependence the sweeps over N conclude on.
+SIZE_MEASURE = ("kurtosis_normalised", "the excess kurtosis of v~_x")
 
 
 def _finite(x) -> bool:
@@ -39,6 +44,7 @@ def points(rows) -> list[dict]:
         m = r["measure"]
         p[m], p[f"{m}_err"], p[f"{m}_null"] = r["value"], r["error"], r["null"]
         p[f"{m}_verdict"] = r["verdict"]
+        p[f"{m}_note"] = r.get("note", "")
     for p in out.values():
         c, c0 = p.get("clustering", math.nan), p.get("clustering_null", math.nan)
         p["clustering_excess"] = c / c0 if _finite(c) and _finite(c0) and c0 > 0 else math.nan
@@ -162,8 +168,86 @@ def _size_lines(pts, claim):
                        key=lambda p: p["n_disks"])
         if group:
             lines.append(f"- {geometry} reading: " + ", ".join(
-                f"N = {p['n_disks']:g} {SYMBOL.get(p.get(f'{measure}_verdict'), '-')}"
+                f"N = {p['n_disks']:g}"
+                + (" (equal cooling)" if p.get("family") == COOLING else "")
+                + f" {SYMBOL.get(p.get(f'{measure}_verdict'), '-')}"
+                + (f" ({p[f'{measure}_note']})" if p.get(f"{measure}_note") else "")
                 for p in group))
+    return lines
+
+
+def _pm(p, m) -> str:
+    value, error = p.get(m, math.nan), p.get(f"{m}_err", math.nan)
+    if not _finite(value):
+        return "-"
+    return f"{value:.2f} ± {error:.2f} ({int(p['seeds'])} seeds)"
+
+
+def size_conclusion(pts, sigmas: float, measure: str = SIZE_MEASURE[0],
+                    what: str = SIZE_MEASURE[1]) -> dict:
+    """What a sweep over N says of a measure, per reading, from its values and errors: the
+    two families side by side, a weighted fit against 1/N for each, and which explanation
+    (size, age, both) the numbers support (edmd.pipeline.precision)."""
+    out = {}
+    for geometry in ("tight", "literal"):
+        inelastic = [p for p in pts if p["geometry"] == geometry and p["e"] < 1]
+        if not inelastic:
+            continue
+        collisions = {p["n_disks"]: p for p in inelastic if p.get("family", COLLISIONS)
+                      == COLLISIONS}
+        cooling = {p["n_disks"]: p for p in inelastic if p.get("family") == COOLING}
+        # The reference N has no run at equal cooling: it is its own.
+        alone = set(collisions) - set(cooling)
+        base_n = alone.pop() if cooling and len(alone) == 1 else min(collisions or [0])
+        if cooling and base_n in collisions:
+            cooling[base_n] = collisions[base_n]
+
+        def fit(family):
+            ns = sorted(family)
+            return trend([1.0 / n for n in ns], [family[n].get(measure, math.nan) for n in ns],
+                         [family[n].get(f"{measure}_err", math.nan) for n in ns])
+
+        differences = []
+        for n in sorted(set(collisions) & set(cooling) - {base_n}):
+            a, b = collisions[n], cooling[n]
+            differences.append((n, b.get(measure, math.nan) - a.get(measure, math.nan),
+                                combined(a.get(f"{measure}_err", math.nan),
+                                         b.get(f"{measure}_err", math.nan))))
+        fit_c = fit(collisions)
+        sentences = [trend_sentence(fit_c, f"At equal collisions per disk, {what}", sigmas)]
+        verdict = None
+        if cooling:
+            fit_q = fit(cooling)
+            sentences.append(trend_sentence(fit_q, f"At equal cooling, {what}", sigmas))
+            verdict = size_or_age(fit_c, fit_q, differences, sigmas)
+            sentences.append(f"Size or age: {verdict}.")
+        notes = [f"N = {p['n_disks']:g} ({p.get('family', COLLISIONS)}): {p[f'{measure}_note']}"
+                 for p in [*collisions.values(), *cooling.values()]
+                 if p.get(f"{measure}_note")]
+        out[geometry] = dict(collisions=collisions, cooling=cooling, sentences=sentences,
+                             reference=base_n,
+                             verdict=verdict, notes=notes, differences=differences)
+    return out
+
+
+def _size_conclusion_lines(sweep, pts, sigmas):
+    lines = [f"## {sweep}: how {SIZE_MEASURE[1]} depends on N", "",
+             f"Mean ± standard error over seeds; ln E drop: ln E lost over the observation "
+             f"(eps x its collisions). Equal cooling: each N observed with its lengths per disk "
+             f"times (eps N) at the base scene's N over its own (lengths x).", ""]
+    for geometry, c in size_conclusion(pts, sigmas).items():
+        lines += [f"{geometry} reading:", "",
+                  "| N | equal collisions per disk | ln E drop | equal cooling | ln E drop "
+                  "| lengths x |", "| --- | --- | --- | --- | --- | --- |"]
+        for n in sorted(set(c["collisions"]) | set(c["cooling"])):
+            a, b = c["collisions"].get(n, {}), c["cooling"].get(n, {})
+            lines.append(
+                f"| {n:g} | {_pm(a, SIZE_MEASURE[0]) if a else '-'} | "
+                f"{a.get('log_drop', math.nan):.2f} | "
+                f"{_pm(b, SIZE_MEASURE[0]) if b else '-'} | {b.get('log_drop', math.nan):.2f} "
+                f"| {b.get('cooling_factor', math.nan):.3g} |")
+        lines += [""] + [f"- {s}" for s in c["sentences"]]
+        lines += [f"- Limited by seeds: {note}" for note in c["notes"]] + [""]
     return lines
 
 
@@ -179,7 +263,7 @@ def _region(pts, claim, verdict):
             f"{{{', '.join(f'{x:g}' for x in phis)}}}, {' and '.join(geoms)})")
 
 
-def claims_map_markdown(by_sweep: dict) -> str:
+def claims_map_markdown(by_sweep: dict, sigmas: float = 2.0) -> str:
     """results/tables/claims_map.md: for every claim, where each sweep reproduces it."""
     out = ["# Where the paper's claims hold: the sweeps", "",
            "Generated by the `sweep_summary` rule from results/tables/sweep_*.csv; do not "
@@ -188,6 +272,9 @@ def claims_map_markdown(by_sweep: dict) -> str:
            "e = 1 twin as the control: R reproduced, N not reproduced, ? inconclusive,",
            "- not measured.", ""]
     pts = {sweep: points(rows) for sweep, rows in by_sweep.items()}
+    for sweep, ps in pts.items():
+        if len({p["n_disks"] for p in ps}) > 1:
+            out += _size_conclusion_lines(sweep, ps, sigmas)
     for claim, text in CLAIMS.items():
         out += [f"## {text}", ""]
         for sweep, ps in pts.items():
@@ -229,7 +316,31 @@ def _significance(r, p, what, alpha=0.01) -> str:
             f"(Spearman {r:.2f}, p = {_tex_number(p)})")
 
 
-def latex_section(by_sweep: dict, stats: dict, figures: dict) -> str:
+def _size_paragraph(sweep, pts, sigmas) -> list[str]:
+    """The manuscript's paragraph on a sweep over N: both families' values and the
+    conclusion sentences of size_conclusion."""
+    out = []
+    for geometry, c in size_conclusion(pts, sigmas).items():
+        def values(family):
+            return "; ".join(
+                f"$N={n}$: {_tex_number(p.get(SIZE_MEASURE[0]))} $\\pm$ "
+                f"{_tex_number(p.get(SIZE_MEASURE[0] + '_err'))} ({int(p['seeds'])} seeds, "
+                f"$\\Delta\\ln E={_tex_number(p.get('log_drop'))}$)"
+                for n, p in sorted(family.items()))
+        text = (rf"\paragraph{{Size or age ({_tex(sweep)}, {geometry} reading).}} The excess "
+                rf"kurtosis of $\tilde v_x$ at equal collisions per disk: {values(c['collisions'])}.")
+        if c["cooling"]:
+            text += (f" Observed over the same energy decay as $N={c['reference']}$ (lengths "
+                     rf"per disk times $(\varepsilon N)_{{\rm ref}}/\varepsilon N$): "
+                     f"{values(c['cooling'])}.")
+        text += " " + " ".join(_tex(s) for s in c["sentences"])
+        if c["notes"]:
+            text += " Limited by seeds: " + "; ".join(_tex(n) for n in c["notes"]) + "."
+        out += [text, ""]
+    return out
+
+
+def latex_section(by_sweep: dict, stats: dict, figures: dict, sigmas: float = 2.0) -> str:
     """The body of the manuscript's sweep section (results/paper/sweeps.tex): the verdict
     counts and the mechanism's numbers from the tables, the maps as figures.
     figures: {file name under figures/sweeps/: caption}."""
@@ -258,6 +369,9 @@ def latex_section(by_sweep: dict, stats: dict, figures: dict) -> str:
         cells = [" / ".join(str(counts[s][claim][v]) for v in SYMBOL) for s in pts]
         out.append(_tex(text) + " & " + " & ".join(cells) + r" \\")
     out += [r"\bottomrule\end{tabular}\end{table}", ""]
+    for sweep, ps in pts.items():
+        if len({p["n_disks"] for p in ps}) > 1:
+            out += _size_paragraph(sweep, ps, sigmas)
     out.append(
         r"\paragraph{Mechanism.} Along $n_\mathrm{col}$ the disks cluster: the variance of "
         "the number of disks in cells of about 16 disks, over its ideal-gas value, changes "

@@ -58,14 +58,14 @@ class SweepPlan:
         return [p.scene for p in self.points[sweep] if reused is None or p.reused == reused]
 
 
-def _get(scene: dict, key: str):
+def get_key(scene: dict, key: str):
     node = scene
     for part in key.split("."):
         node = node[part]
     return node
 
 
-def _set(scene: dict, key: str, value):
+def set_key(scene: dict, key: str, value):
     parts = key.split(".")
     node = scene
     for part in parts[:-1]:
@@ -75,7 +75,7 @@ def _set(scene: dict, key: str, value):
 
 def _has(scene: dict, key: str) -> bool:
     try:
-        _get(scene, key)
+        get_key(scene, key)
         return True
     except (KeyError, TypeError):
         return False
@@ -171,11 +171,15 @@ def expand_sweeps(sweeps: dict, scenes: dict, schema, analysis: dict) -> SweepPl
         base = scenes[base_name]
         per_disk = list(cfg.get("per_disk") or [])
         for key in per_disk:
-            if not _has(base, key) or isinstance(_get(base, key), bool) or not isinstance(
-                    _get(base, key), int):
+            if not _has(base, key) or isinstance(get_key(base, key), bool) or not isinstance(
+                    get_key(base, key), int):
                 raise ConfigError(f"sweeps.{sweep}.per_disk: {key!r} must be an integer key "
                                   f"of base scene {base_name} (a run length or interval)")
         n_base = _n_disks(base)
+        # A point whose seeds a precision sizes is its own scene (no other sweep's, nor a
+        # config scene's, ensemble of another size): its content includes the targets.
+        sized = {k: cfg[k] for k in ("precision", "max_seeds") if cfg.get("precision")}
+        _check_precision(sweep, cfg, base)
         combos = list(_combinations(sweep, cfg))
         order = list(dict.fromkeys(k for values, _ in combos for k in values))
         points = []
@@ -184,22 +188,22 @@ def expand_sweeps(sweeps: dict, scenes: dict, schema, analysis: dict) -> SweepPl
             for key, value in values.items():
                 if key in per_disk:
                     continue
-                _set(scene, key, value)
+                set_key(scene, key, value)
             n = _n_disks(scene)
             for key in per_disk:
-                per = values[key] if key in values else _get(base, key) / n_base
+                per = values[key] if key in values else get_key(base, key) / n_base
                 total = per * n
                 if abs(total - round(total)) > 1e-9 or round(total) < 1:
                     raise ConfigError(
                         f"sweeps.{sweep}.{where} ({key}={per:g} per disk): {per:g} x N = "
                         f"{total:g} collisions for N = {n}; must be a positive integer")
-                _set(scene, key, int(round(total)))
+                set_key(scene, key, int(round(total)))
             _check(sweep, where, values, scene, schema, analysis)
-            content = canonical(scene)
+            content = canonical({"scene": scene, **sized} if sized else scene)
             if content in by_content:
                 name = by_content[content]
             else:
-                name = scene_name(values, order)
+                name = scene_name(values, order) + ("_sized" if sized else "")
                 if name in scenes or name in plan.scenes:
                     raise ConfigError(f"sweeps.{sweep}.{where}: scene name {name} already "
                                       "names a different scene")
@@ -215,11 +219,48 @@ def expand_sweeps(sweeps: dict, scenes: dict, schema, analysis: dict) -> SweepPl
             elastic = copy.deepcopy(scene)
             elastic.update(ELASTIC)
             if canonical(elastic) != canonical(scene):
-                p.control = by_content.get(canonical(elastic))
+                p.control = by_content.get(canonical(
+                    {"scene": elastic, **sized} if sized else elastic))
         plan.points[sweep] = points
         plan.per_disk[sweep] = per_disk
         plan.bases[sweep] = base_name
     return plan
+
+
+def _check_precision(sweep: str, cfg: dict, base: dict):
+    """precision: {measure: positive standard error} of measures of the sweep table, a cap
+    of seeds no smaller than the first round."""
+    from edmd.pipeline.sweep_table import MEASURES
+
+    for measure, target in (cfg.get("precision") or {}).items():
+        if measure not in MEASURES:
+            raise ConfigError(f"sweeps.{sweep}.precision.{measure}: not a measure of the "
+                              f"sweep table ({', '.join(MEASURES)})")
+        if isinstance(target, bool) or not isinstance(target, (int, float)) or target <= 0:
+            raise ConfigError(f"sweeps.{sweep}.precision.{measure} = {target!r}: must be a "
+                              "positive standard error")
+    if cfg.get("precision") and cfg.get("max_seeds", 0) < base["seeds"]:
+        raise ConfigError(f"sweeps.{sweep}.max_seeds = {cfg.get('max_seeds')!r}: with "
+                          f"precision, must be at least the first round's {base['seeds']} "
+                          "seeds")
+
+
+def cooling_pairs(plan: SweepPlan, sweep: str, scenes: dict) -> dict:
+    """{point scene: reference scene} of a sweep over N with equal_cooling: every inelastic
+    point whose N is not the base's, paired with the point at the base's N that has the same
+    values otherwise."""
+    base_n = _n_disks(scenes[plan.bases[sweep]])
+    points = plan.points[sweep]
+    same = ("geometry", "phi", "tangential_restitution", "normal_restitution",
+            "moment_of_inertia", "roughness", "boundary")
+
+    def key(p):
+        s = scenes[p.scene]
+        return tuple(json.dumps(s.get(k)) for k in same)
+
+    refs = {key(p): p.scene for p in points if p.n_disks == base_n}
+    return {p.scene: refs[key(p)] for p in points
+            if p.n_disks != base_n and not is_elastic(scenes[p.scene]) and key(p) in refs}
 
 
 def is_elastic(scene: dict) -> bool:

@@ -13,8 +13,13 @@ import math
 
 from edmd.analysis.instability import alpha_effective, box_over_critical, critical_length
 from edmd.pipeline.claims import build_rows, combined
+from edmd.pipeline.precision import seeds_needed
 
 NAN = float("nan")
+# The two ways a sweep over N compares sizes: the same collisions per disk, or the same
+# energy decay as its point at the base's N (edmd.pipeline.precision).
+COLLISIONS = "equal collisions per disk"
+COOLING = "equal cooling"
 
 # measure -> (claim id whose verdict the row carries, what the null column holds)
 MEASURES = {
@@ -124,28 +129,50 @@ def verdicts(points, tables, thresholds) -> dict:
     return out
 
 
-def tidy_rows(sweep, points, tables, clustering, boxes, thresholds) -> list[dict]:
+def seeds_note(error, seeds, target) -> tuple[float, str]:
+    """(seeds the target needs, and when the run has fewer, what that costs the measure)."""
+    if not (math.isfinite(error) and seeds >= 2 and target):
+        return NAN, ""
+    needed = seeds_needed(error, seeds, target)
+    if needed <= seeds:
+        return needed, ""
+    return needed, f"{seeds} seeds give ± {error:.2g}; {needed} needed for ± {target:g}"
+
+
+def tidy_rows(sweep, points, tables, clustering, boxes, thresholds, precision=None) -> list[dict]:
     """Rows of results/tables/sweep_<sweep>.csv. points: dicts with scene, values, n_disks,
-    reused, control, elastic, info (scene_info); boxes: {scene: (width, height)}."""
+    reused, control, elastic, info (scene_info), family (COLLISIONS or COOLING, with its
+    cooling_factor); boxes: {scene: (width, height)}; precision: {measure: standard error
+    asked} (config sweeps.<name>.precision). Each row states the seeds the point ran, the
+    seeds its measure's precision needs and, where they are fewer, a note that says so
+    (and an inconclusive verdict limited by seeds says so too)."""
+    precision = precision or {}
     verdict = verdicts(points, tables, thresholds)
     rows = []
     for point in points:
         info = point["info"]
         measures = point_measures(point, tables, clustering, boxes[point["scene"]])
+        eps = measures["eps"][0]
         for measure, (value, error, null) in measures.items():
             claim, null_meaning = MEASURES[measure]
             if point["elastic"]:
                 v = "control" if claim else ""
             else:
                 v = verdict.get(point["scene"], {}).get(claim, "") if claim else ""
+            needed, note = seeds_note(error, info["seeds"], precision.get(measure))
             rows.append(dict(
                 sweep=sweep, scene=point["scene"], reused=bool(point["reused"]),
                 geometry=info["geometry"], phi=info["phi"], e=info["e"], r=info["r"],
                 n_disks=info["n_disks"], transient_per_disk=info["transient"] / info["n_disks"],
                 collisions_per_disk=info["collisions"] / info["n_disks"], seeds=info["seeds"],
                 box_width=boxes[point["scene"]][0], box_height=boxes[point["scene"]][1],
+                family=point.get("family", COLLISIONS),
+                cooling_factor=point.get("cooling_factor", 1.0),
+                # ln E lost over the observation: eps per collision times its collisions.
+                log_drop=eps * info["collisions"] if not point["elastic"] else 0.0,
                 measure=measure, value=value, error=error, null=null, null_is=null_meaning,
-                claim=claim, verdict=v,
+                claim=claim, verdict=v, precision=precision.get(measure, NAN),
+                seeds_needed=needed, note=note,
             ))
     return rows
 
