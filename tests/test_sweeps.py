@@ -361,7 +361,8 @@ def _tidy(points):
         for m, (value, verdict) in measures.items():
             rows.append(dict(sweep="s", scene=f"p{k}", geometry=geometry, phi=phi, e=e,
                              n_disks=float(n), transient_per_disk=20.0, seeds=10.0,
-                             measure=m, value=float(value), error=0.01, null=1.0,
+                             family="equal collisions per disk", log_drop=10.0,
+                             cooling_factor=1.0, measure=m, value=float(value), error=0.01, null=1.0,
                              verdict=verdict))
     return rows
 
@@ -417,3 +418,92 @@ def test_the_latex_section_quotes_the_tables():
             "rank correlation (Spearman 0.70") in tex
     assert "0 / 1 / 0" in tex  # the exponential claim: 0 reproduced, 1 not, 0 inconclusive
     assert r"\includegraphics[width=\textwidth]{sweeps/s_dissipation.pdf}" in tex
+
+
+# ----------------------------------------------------------------------------- precision
+SIZE = {"s": {"base": "paper_tight", "points": [{"lx": 8, "ly": 8}, {"lx": 16, "ly": 16}],
+              "grid": {"tangential_restitution": [0.5, 1.0]},
+              "per_disk": ["transient", "collisions", "observables.energy.stride",
+                           "observables.snapshots.every", "observables.traces.every"],
+              "precision": {"kurtosis_normalised": 0.1}, "max_seeds": 40,
+              "equal_cooling": True}}
+
+
+def test_a_sized_sweep_runs_its_own_scenes_and_pairs_each_n_with_its_reference():
+    from edmd.pipeline.sweep_plan import cooling_pairs
+
+    plan, c = plan_of(SIZE)
+    points = plan.points["s"]
+    # The N = 64 point has paper_tight's content, but its ensemble is sized: a scene of
+    # its own, its control the sized elastic twin.
+    assert not any(p.reused for p in points)
+    assert all(p.scene.endswith("_sized") for p in points)
+    by = {(p.n_disks, p.values["tangential_restitution"]): p for p in points}
+    assert by[(256, 0.5)].control == by[(256, 1.0)].scene
+    pairs = cooling_pairs(plan, "s", {**c["scenes"], **plan.scenes})
+    assert pairs == {by[(256, 0.5)].scene: by[(64, 0.5)].scene}
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"precision": {"kurtosis": 0.1}}, "precision.kurtosis: not a measure of the sweep table"),
+    ({"precision": {"kurtosis_normalised": 0.1}, "max_seeds": 2},
+     "max_seeds = 2: with precision, must be at least the first round's 4 seeds"),
+])
+def test_a_bad_precision_names_the_sweep_and_the_key(change, message):
+    with pytest.raises(ConfigError, match=message):
+        plan_of({"s": {**SIZE["s"], **change}})
+
+
+def test_tidy_rows_say_when_seeds_limit_a_measure():
+    points = _points()
+    rows = tidy_rows("s", points, _tables(), {}, {"a": (36.3, 30.8), "c": (36.3, 30.8)},
+                     dict(sigmas=2.0, eps_drift_max=0.2, slope_tolerance=0.3, tau_tolerance=0.2,
+                          slow_weight_max=0.1), precision={"kurtosis_normalised": 0.01})
+    row = next(r for r in rows if r["scene"] == "a" and r["measure"] == "kurtosis_normalised")
+    seeds, error = points[0]["info"]["seeds"], row["error"]
+    assert row["seeds_needed"] == math.ceil(seeds * (error / 0.01) ** 2 - 1e-9) > seeds
+    assert row["note"] == (f"{seeds} seeds give ± {error:.2g}; {row['seeds_needed']} needed "
+                           "for ± 0.01")
+    assert row["family"] == "equal collisions per disk" and row["precision"] == 0.01
+    eps = next(r for r in rows if r["scene"] == "a" and r["measure"] == "eps")
+    assert row["log_drop"] == pytest.approx(eps["value"] * points[0]["info"]["collisions"])
+
+
+def _size_rows(error, cooling_shift):
+    """Kurtosis rows of a size sweep: 0.1 + 250 / N at equal collisions per disk, that plus
+    `cooling_shift` at equal cooling (N > 256), each with the given error."""
+    rows = []
+    for n in (256, 1024, 4096, 16384):
+        for family, shift in (("equal collisions per disk", 0.0), ("equal cooling",
+                                                                   cooling_shift)):
+            if family == "equal cooling" and n == 256:
+                continue  # the reference is its own
+            rows.append(dict(sweep="size", scene=f"n{n}{family[-1]}", geometry="tight", phi=1.1,
+                             e=0.5, n_disks=float(n), transient_per_disk=20.0, seeds=40.0,
+                             family=family, log_drop=11.0, cooling_factor=1.0,
+                             measure="kurtosis_normalised", value=0.1 + 250 / n + shift,
+                             error=error, null=0.0, verdict="reproduced", note=""))
+    return rows
+
+
+def test_the_size_conclusion_follows_the_numbers():
+    from edmd.pipeline.claims_map import claims_map_markdown, latex_section
+
+    resolved = claims_map_markdown({"size": _size_rows(0.05, 0.0)})
+    assert "At equal collisions per disk, the excess kurtosis of v~_x falls with N" in resolved
+    assert "Size or age: size: the trend with N holds at equal cooling" in resolved
+    loose = claims_map_markdown({"size": _size_rows(0.8, 0.0)})
+    assert "falls with N" not in loose
+    assert "no trend with N resolved" in loose and "Size or age: neither" in loose
+    aged = claims_map_markdown({"size": _size_rows(0.05, 0.6)})
+    assert "Size or age: both" in aged and "N = 1024: +0.60 ± 0.07" in aged
+    assert "| 1024 | 0.34 ± 0.05 (40 seeds) | 11.00 | 0.94 ± 0.05 (40 seeds) |" in aged
+    stats = dict.fromkeys(["drift_r", "drift_p", "kurt_r", "kurt_p", "eddy_r", "eddy_p",
+                           "drift_r_within_e", "kurt_r_within_e", "kurt_growth_r",
+                           "kurt_growth_p", "ratio_min", "ratio_max",
+                           "eddy_above_reproduced", "eddy_below_reproduced"], math.nan)
+    stats.update(dict.fromkeys(["drift_n", "kurt_n", "drift_groups", "kurt_groups",
+                                "kurt_growth_n", "eddy_above_n", "eddy_below_n"], 0))
+    tex = latex_section({"size": _size_rows(0.05, 0.6)}, stats, {})
+    assert r"\paragraph{Size or age (size, tight reading).}" in tex
+    assert "Size or age: both" in tex

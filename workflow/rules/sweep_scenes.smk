@@ -96,7 +96,9 @@ def sweep_points(sweep):
 
 def sweep_jobs(sweep):
     """(sweep, job) of the jobs holding a sweep's points (some may be an earlier sweep's)."""
-    return sorted({SCENE_JOB[p.scene] for p in SWEEP_PLAN.points[sweep] if not p.reused})
+    return sorted(
+        {SCENE_JOB[p.scene] for p in SWEEP_PLAN.points[sweep] if not p.reused}
+    )
 
 
 def sweep_more_dir(sweep, job):
@@ -106,7 +108,8 @@ def sweep_more_dir(sweep, job):
 
 def sweep_result_dirs(sweep):
     """The folders of a sweep's rows: each first-round job, then, where its precision asked
-    for more seeds (its seeds.csv, known once it ran: a checkpoint), the job adding them."""
+    for more seeds (its seeds.csv, known once it ran: a checkpoint), the job adding them.
+    """
     dirs = []
     for s, job in sweep_jobs(sweep):
         first = checkpoints.sweep_batch.get(sweep=s, job=job).output.job
@@ -123,6 +126,24 @@ COOLING = {
     for sweep, cfg in config["sweeps"].items()
     if cfg.get("equal_cooling") and sweep in SWEEP_PLAN.points
 }
+
+
+def sweep_job_records(wildcards):
+    """Every sweep job's folder and its benchmark: record (the first rounds, the seeds their
+    precision added, the runs at equal cooling)."""
+    folders, tsv = [], []
+    for sweep in SWEEP_PLAN.points:
+        for folder in sweep_result_dirs(sweep):
+            s, job = folder.split("/")[-2:]
+            kind = "sweep_more" if job.endswith("_more") else "sweep_batch"
+            job = job.removesuffix("_more")
+            if folder not in folders:
+                folders.append(folder)
+                tsv.append(benchmark_tsv(kind, f"{s}/{job}"))
+        for scene in COOLING.get(sweep, {}):
+            folders.append(cooling_dir(sweep, scene))
+            tsv.append(benchmark_tsv("sweep_cooling", f"{sweep}/{scene}"))
+    return dict(jobs=folders, tsv=tsv)
 
 
 def cooling_dir(sweep, scene):

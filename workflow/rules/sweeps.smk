@@ -39,7 +39,9 @@ checkpoint sweep_batch:
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"
         ],
-        precision=lambda wildcards: config["sweeps"][wildcards.sweep].get("precision", {}),
+        precision=lambda wildcards: config["sweeps"][wildcards.sweep].get(
+            "precision", {}
+        ),
         max_seeds=lambda wildcards: config["sweeps"][wildcards.sweep]["max_seeds"],
     script:
         "../scripts/sweep_batch.py"
@@ -68,7 +70,10 @@ rule sweep_more:
         + math.ceil(
             sum(sweep_cost(s) for s in SWEEP_JOBS[wildcards.sweep][wildcards.job])
             * config["sweeps"][wildcards.sweep]["max_seeds"]
-            / min(scene_config(s)["seeds"] for s in SWEEP_JOBS[wildcards.sweep][wildcards.job])
+            / min(
+                scene_config(s)["seeds"]
+                for s in SWEEP_JOBS[wildcards.sweep][wildcards.job]
+            )
             / 1e6
         ),
         mem_mb=4000,
@@ -111,10 +116,14 @@ rule sweep_cooling:
         reference=lambda wildcards: COOLING[wildcards.sweep][wildcards.scene],
         name=lambda wildcards: f"{wildcards.scene}_cool",
         scene=lambda wildcards: scene_config(wildcards.scene),
+        point=lambda wildcards: sweep_point(wildcards.sweep, wildcards.scene),
+        reference_scene=lambda wildcards: scene_config(
+            COOLING[wildcards.sweep][wildcards.scene]
+        ),
+        reference_point=lambda wildcards: sweep_point(
+            wildcards.sweep, COOLING[wildcards.sweep][wildcards.scene]
+        ),
         lengths=lambda wildcards: SWEEP_PLAN.per_disk[wildcards.sweep],
-        analysis=lambda wildcards: sweep_point(wildcards.sweep, wildcards.scene)[
-            "analysis"
-        ],
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"
         ],
@@ -146,7 +155,9 @@ rule sweep_table:
             for scene in sweep_reused_snapshots(wildcards.sweep)
         },
         thresholds=config["claims"],
-        precision=lambda wildcards: config["sweeps"][wildcards.sweep].get("precision", {}),
+        precision=lambda wildcards: config["sweeps"][wildcards.sweep].get(
+            "precision", {}
+        ),
         cooling=lambda wildcards: COOLING.get(wildcards.sweep, {}),
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"
@@ -224,12 +235,7 @@ rule sweep_summary:
 # and analysis time measured inside the job (timing.csv); the rest is per-job overhead.
 rule sweep_benchmark:
     input:
-        jobs=[sweep_job_dir(s, j) for s in SWEEP_JOBS for j in SWEEP_JOBS[s]],
-        tsv=[
-            benchmark_tsv("sweep_batch", f"{s}/{j}")
-            for s in SWEEP_JOBS
-            for j in SWEEP_JOBS[s]
-        ],
+        unpack(sweep_job_records),
         tables=sweep_tables(),
         code=code_of("sweep_benchmark.py"),
     output:
@@ -242,9 +248,7 @@ rule sweep_benchmark:
         runtime=5,
         mem_mb=500,
     params:
-        jobs={
-            sweep_job_dir(s, j): f"{s}/{j}" for s in SWEEP_JOBS for j in SWEEP_JOBS[s]
-        },
+        folder=SWEEPS,
     script:
         "../scripts/sweep_benchmark.py"
 

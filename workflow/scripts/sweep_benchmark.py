@@ -23,7 +23,8 @@ def main(snakemake):
         end = os.path.getmtime(tsv)  # written when the job ended
         starts.append(end - wall)
         ends.append(end)
-        rows.append(dict(job=snakemake.params.jobs[folder], points=len(points),
+        rows.append(dict(job=os.path.relpath(folder, snakemake.params.folder),
+                         points=len(points),
                          collisions=sum(int(t["collisions"]) for t in points),
                          wall_s=wall, cpu_s=cpu, cpu_share=cpu / wall,
                          simulate_s=simulate, analyse_s=analyse,

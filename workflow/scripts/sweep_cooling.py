@@ -1,57 +1,92 @@
 """A sweep point observed over the same energy decay as its reference (config
-sweeps.<name>.equal_cooling): the point's run lengths and sampling intervals per disk times
-(eps N)_reference / (eps N)_point, from the measured eps of both (their dissipation rows),
-simulated with the point's seeds and analysed as every point is (edmd.pipeline.sweep_runs).
+sweeps.<name>.equal_cooling), then analysed as every point is (edmd.pipeline.sweep_runs).
 
-cooling.csv states the measured eps N of both, the factor asked and the factor used (whole
-collisions: edmd.pipeline.precision.cooling_scene) and the lengths run.
+eps falls as the disks cluster, so the lengths are read off ln E itself
+(edmd.pipeline.precision): the reference's seeds, rerun with the energy only, give the mean
+ln E lost by the end of its transient and of its observation; probe runs of the point (a few
+of its seeds, the energy only, as long as the ratio of eps N suggests and doubled until they
+get there) give the collisions at which the point has lost as much. cooling.csv states the
+drops, the probes and the lengths run.
 """
 
-import copy
 import os
 import shutil
 import tempfile
+import time
 from contextlib import redirect_stdout
 
 from edmd.pipeline.files import read_table, rows_by, write_csv
-from edmd.pipeline.precision import cooling_scene, equal_cooling_factor
+from edmd.pipeline.precision import collisions_to_drop, cooling_lengths, equal_cooling_factor
 from edmd.pipeline.scenes import run_spec, scene_info
-from edmd.pipeline.sweep_runs import STAGES, analyse_point, simulate_seeds
+from edmd.pipeline.sweep_runs import STAGES, analyse_point, mean_log_energy, simulate_seeds
 from script_common import as_list
+
+PROBE_SEEDS = 4  # ensemble of the probes: ln E of N >= 1024 disks varies little by seed
+LONGEST = 256  # the probes stop at this many times the point's own run
+
+
+def seeds_of(scene: dict, count: int):
+    return list(range(scene["first_seed"], scene["first_seed"] + count))
 
 
 def main(snakemake):
     p = snakemake.params
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)
-    eps = {}
+    rows_of = {}
     tables = [*as_list(snakemake.input.paper),
               *(os.path.join(d, "dissipation.csv") for d in as_list(snakemake.input.folders))]
     for path in tables:  # later tables (more seeds) win
-        eps.update({scene: row for scene, row in rows_by(read_table(path)).items()})
-    source, reference = eps[p.source], eps[p.reference]
-    eps_n = source["eps"] * source["n_disks"]
-    eps_n_ref = reference["eps"] * reference["n_disks"]
-    factor = equal_cooling_factor(eps_n_ref, eps_n)
-    scene, used = cooling_scene(p.scene, p.lengths, factor)
-    analysis = copy.deepcopy(p.analysis)
-    if "observables.energy.stride" in p.lengths:
-        analysis["spectrum"]["sample_every"] = round(
-            analysis["spectrum"]["sample_every"] * used)
-    seeds = int(source["seeds"])
-    scene["seeds"] = seeds
-    name = p.name
-    point = dict(spec=run_spec(scene), info=scene_info(name, scene),
-                 observables=sorted(scene["observables"]), elastic=False,
-                 analysis=analysis,
-                 seeds=list(range(scene["first_seed"], scene["first_seed"] + seeds)))
-    tables = {stage: [] for stage in STAGES}
+        rows_of.update(rows_by(read_table(path)))
+    source, reference = rows_of[p.source], rows_of[p.reference]
+    ref = p.reference_scene
     with open(snakemake.log[0], "w") as log, redirect_stdout(log):
+        t0 = time.perf_counter()
+        # How far the reference cools: its own seeds, energy only.
+        n, log_e = mean_log_energy(p.reference_point, seeds_of(ref, int(reference["seeds"])),
+                                   ref["transient"] + ref["collisions"])
+        drop_transient = -log_e[n == ref["transient"]][0]
+        drop_end = -log_e[-1]
+        # How long the point takes to cool as far: probes from the ratio of eps N, doubled.
+        factor = equal_cooling_factor(reference["eps"] * reference["n_disks"],
+                                      source["eps"] * source["n_disks"])
+        own = p.scene["transient"] + p.scene["collisions"]
+        length = max(own, round(factor * own))
+        probes = seeds_of(p.scene, min(PROBE_SEEDS, int(source["seeds"])))
+        while True:
+            n, log_e = mean_log_energy(p.point, probes, length)
+            end = collisions_to_drop(n, log_e, drop_end)
+            if end is not None:
+                break
+            if length >= LONGEST * own:
+                raise RuntimeError(
+                    f"{p.source}: ln E fell by {-log_e[-1]:.3g} in {length} collisions, not the "
+                    f"{drop_end:.3g} of {p.reference}; no run at equal cooling within "
+                    f"{LONGEST}x its own length")
+            length *= 2
+        start = collisions_to_drop(n, log_e, drop_transient)
+        scene, used = cooling_lengths(p.scene, p.lengths, start, end - start)
+        t1 = time.perf_counter()
+        seeds = int(source["seeds"])
+        scene["seeds"] = seeds
+        analysis = dict(p.point["analysis"], spectrum=dict(p.point["analysis"]["spectrum"]))
+        stride = "observables.energy.stride"
+        if stride in p.lengths:  # the spectrum's samples scale with the energy stride
+            analysis["spectrum"]["sample_every"] = (
+                analysis["spectrum"]["sample_every"] // p.scene["observables"]["energy"]["stride"]
+                * scene["observables"]["energy"]["stride"])
+        name = p.name
+        point = dict(spec=run_spec(scene), info=scene_info(name, scene),
+                     observables=sorted(scene["observables"]), elastic=False,
+                     analysis=analysis, seeds=seeds_of(scene, seeds))
+        tables = {stage: [] for stage in STAGES}
         scratch = tempfile.mkdtemp(prefix=f"edmd-{name}.")
         try:
             files, collisions = simulate_seeds(point, point["seeds"],
                                                os.path.join(scratch, name))
+            t2 = time.perf_counter()
             rows, cluster = analyse_point(point, files, scratch, p.disks_per_cell)
+            t3 = time.perf_counter()
         finally:
             shutil.rmtree(scratch, ignore_errors=True)
         for stage, row in rows.items():
@@ -59,12 +94,21 @@ def main(snakemake):
         for stage, rows_ in tables.items():
             write_csv(os.path.join(out, f"{stage}.csv"), rows_)
         write_csv(os.path.join(out, "clustering.csv"), [cluster] if cluster else [])
+        # The probes count as simulation.
+        write_csv(os.path.join(out, "timing.csv"), [dict(
+            scene=name, n_disks=scene["lx"] * scene["ly"], collisions=collisions,
+            simulate_s=t2 - t0, analyse_s=t3 - t2, overhead_s=0.0)])
         write_csv(os.path.join(out, "cooling.csv"), [dict(
-            scene=name, source=p.source, reference=p.reference, eps_n=eps_n,
-            eps_n_reference=eps_n_ref, factor=factor, factor_used=used,
-            transient=scene["transient"], collisions=scene["collisions"], seeds=seeds)])
-        print(f"{name}: eps N {eps_n:.4g} against {eps_n_ref:.4g} ({p.reference}): lengths "
-              f"x {used:.4g} (asked {factor:.4g}); {collisions} collisions", flush=True)
+            scene=name, source=p.source, reference=p.reference,
+            reference_drop_transient=drop_transient, reference_drop_end=drop_end,
+            eps_n=source["eps"] * source["n_disks"],
+            eps_n_reference=reference["eps"] * reference["n_disks"], eps_factor=factor,
+            probe_seeds=len(probes), probe_collisions=length, transient=scene["transient"],
+            collisions=scene["collisions"], factor_used=used, seeds=seeds)])
+        print(f"{name}: {p.reference} loses {drop_transient:.3g} of ln E in its transient, "
+              f"{drop_end:.3g} by its end; {p.source} as much after {start} and {end} "
+              f"collisions (probes {t1 - t0:.1f} s); observation x {used:.4g} (eps N ratio "
+              f"{factor:.4g}); {collisions} collisions", flush=True)
 
 
 if "snakemake" in globals():

@@ -12,6 +12,7 @@ states the seeds of each point and the precision reached).
 import os
 import shutil
 import tempfile
+import time
 from contextlib import redirect_stdout
 
 from edmd.pipeline.files import read_table, write_csv
@@ -31,7 +32,7 @@ def main(snakemake):
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)
     tables = {name: [] for name in STAGES}
-    clustering = []
+    clustering, timing = [], []
     with open(snakemake.log[0], "w") as log, redirect_stdout(log):
         for size in read_table(os.path.join(first, "seeds.csv")):
             scene, n, done = size["scene"], int(size["seeds"]), int(size["first_round"])
@@ -43,15 +44,19 @@ def main(snakemake):
             kept = [os.path.join(first, "runs", scene, f"seed{seed}.h5")
                     for seed in point["seeds"]]
             scratch = tempfile.mkdtemp(prefix=f"edmd-{scene}.")
-            files, collisions = kept, 0
+            files, collisions, simulate_s, analyse_s = kept, 0, 0.0, 0.0
             try:
                 # The first round's scatter is itself uncertain: until the errors at n seeds
                 # meet the targets (or n reaches the cap), size again and add seeds.
                 while True:
+                    t0 = time.perf_counter()
                     new, count = simulate_seeds(point, more, os.path.join(scratch, scene))
                     files, collisions = files + new, collisions + count
+                    t1 = time.perf_counter()
                     sized = dict(point, info=dict(info, seeds=n))
                     rows, cluster = analyse_point(sized, files, scratch, p.disks_per_cell)
+                    simulate_s, analyse_s = simulate_s + t1 - t0, analyse_s + (
+                        time.perf_counter() - t1)
                     errors = errors_of(own_measures(scene, sized, rows, cluster))
                     size = ensemble_size(errors, n, p.precision, p.max_seeds)
                     if size["seeds"] <= n:
@@ -64,11 +69,14 @@ def main(snakemake):
                 tables[stage].append(row)
             if cluster:
                 clustering.append(cluster)
+            timing.append(dict(scene=scene, n_disks=info["n_disks"], collisions=collisions,
+                               simulate_s=simulate_s, analyse_s=analyse_s, overhead_s=0.0))
             print(f"{scene}: {n} seeds ({n - done} more, {collisions} collisions; needed "
                   f"{size['needed']})", flush=True)
         for stage, rows in tables.items():
             write_csv(os.path.join(out, f"{stage}.csv"), rows)
         write_csv(os.path.join(out, "clustering.csv"), clustering)
+        write_csv(os.path.join(out, "timing.csv"), timing)
 
 
 if "snakemake" in globals():

@@ -44,7 +44,7 @@ def points(rows) -> list[dict]:
         m = r["measure"]
         p[m], p[f"{m}_err"], p[f"{m}_null"] = r["value"], r["error"], r["null"]
         p[f"{m}_verdict"] = r["verdict"]
-        p[f"{m}_note"] = r.get("note", "")
+        p[f"{m}_note"] = r.get("note") or ""
     for p in out.values():
         c, c0 = p.get("clustering", math.nan), p.get("clustering_null", math.nan)
         p["clustering_excess"] = c / c0 if _finite(c) and _finite(c0) and c0 > 0 else math.nan
@@ -233,12 +233,14 @@ def size_conclusion(pts, sigmas: float, measure: str = SIZE_MEASURE[0],
 def _size_conclusion_lines(sweep, pts, sigmas):
     lines = [f"## {sweep}: how {SIZE_MEASURE[1]} depends on N", "",
              f"Mean ± standard error over seeds; ln E drop: ln E lost over the observation "
-             f"(eps x its collisions). Equal cooling: each N observed with its lengths per disk "
-             f"times (eps N) at the base scene's N over its own (lengths x).", ""]
+             f"(eps x its collisions). Equal cooling: each N observed from where its mean ln E "
+             f"has fallen as far as the base scene's N had by the end of its transient, to "
+             f"where it has fallen as far as that had by its end (observation x: its "
+             f"observation over the one at equal collisions per disk).", ""]
     for geometry, c in size_conclusion(pts, sigmas).items():
         lines += [f"{geometry} reading:", "",
                   "| N | equal collisions per disk | ln E drop | equal cooling | ln E drop "
-                  "| lengths x |", "| --- | --- | --- | --- | --- | --- |"]
+                  "| observation x |", "| --- | --- | --- | --- | --- | --- |"]
         for n in sorted(set(c["collisions"]) | set(c["cooling"])):
             a, b = c["collisions"].get(n, {}), c["cooling"].get(n, {})
             lines.append(
@@ -330,8 +332,9 @@ def _size_paragraph(sweep, pts, sigmas) -> list[str]:
         text = (rf"\paragraph{{Size or age ({_tex(sweep)}, {geometry} reading).}} The excess "
                 rf"kurtosis of $\tilde v_x$ at equal collisions per disk: {values(c['collisions'])}.")
         if c["cooling"]:
-            text += (f" Observed over the same energy decay as $N={c['reference']}$ (lengths "
-                     rf"per disk times $(\varepsilon N)_{{\rm ref}}/\varepsilon N$): "
+            text += (f" Observed over the same energy decay as $N={c['reference']}$ (from "
+                     r"where the mean $\ln E$ has fallen as far as there by the end of the "
+                     "transient to where it has fallen as far as by the end): "
                      f"{values(c['cooling'])}.")
         text += " " + " ".join(_tex(s) for s in c["sentences"])
         if c["notes"]:

@@ -6,10 +6,12 @@ Pure functions (numbers in, numbers and sentences out); tests: tests/test_precis
 - Seeds. Every error of the tables is a standard error over independent seeds
   (edmd.analysis.errors.mean_and_error), so it falls as 1/sqrt(seeds): a first round of
   `seeds` seeds with error s reaches the target t with ceil(seeds (s / t)^2) seeds.
-- Equal cooling. E~ decays as exp(-eps n_col) (docs/model.md), so over `collisions`
-  collisions ln E drops by eps x collisions. A run of N disks cools as far, per unit of its
-  clock, as the reference when its lengths in collisions per disk are the reference's times
-  (eps N)_ref / (eps N).
+- Equal cooling. Over n collisions ln E drops by about eps n, but eps itself falls as the
+  disks cluster, so no single factor on the lengths makes two sizes cool alike. A run is
+  observed at equal cooling when its transient ends where ln E has fallen as far as the
+  reference's did over its transient, and its observation where it has fallen as far as
+  the reference's did by its end (each read off the ensemble-mean ln E of probe runs);
+  the ratio of eps N gives the first probe's length.
 - Trends. Against 1/N, a weighted straight line (scipy.optimize.curve_fit, the errors as
   absolute sigmas): a trend is stated only when its slope is `sigmas` errors from 0.
 """
@@ -50,11 +52,6 @@ def equal_cooling_factor(eps_n_reference: float, eps_n: float) -> float:
                          f"{eps_n_reference!r}; both must be positive (an inelastic point "
                          "whose energy decays)")
     return eps_n_reference / eps_n
-
-
-def scaled_length(per_disk: float, factor: float, n_disks: int) -> int:
-    """A length in collisions per disk times the factor, as a whole number of collisions."""
-    return max(1, round(per_disk * factor * n_disks))
 
 
 def trend(x, y, yerr) -> dict:
@@ -113,19 +110,31 @@ def size_or_age(collisions_fit: dict, cooling_fit: dict, differences, sigmas: fl
            "families " + rule
 
 
-def cooling_scene(scene: dict, keys, factor: float) -> tuple[dict, float]:
-    """A scene whose run lengths and sampling intervals (`keys`, dotted, in collisions) are
-    the given scene's times `factor`, and the factor used: rounded to a multiple of 1 / g,
-    g the greatest common divisor of those values, so every value stays a whole number and
-    every divisibility between them (the observation starts on a sample) holds."""
+def collisions_to_drop(n, log_e, drop: float):
+    """The first collision count n at which ln E has fallen by `drop` from its start, or
+    None if it never does within the series."""
+    fallen = log_e[0] - np.asarray(log_e, dtype=float)
+    hit = np.flatnonzero(fallen >= drop)
+    return int(n[hit[0]]) if hit.size else None
+
+
+def cooling_lengths(scene: dict, keys, transient: int, collisions: int,
+                    unit_key: str = "observables.energy.stride") -> tuple[dict, float]:
+    """A scene with the given transient and observation (in collisions) whose other lengths
+    among `keys` (sampling intervals) are the scene's times the observation's factor, so the
+    observation holds as many samples; and that factor. The intervals are whole collisions,
+    the transient and observation whole multiples of the energy stride (`unit_key`): the
+    observation starts on a sample, the spectrum samples fall on samples."""
     import copy
 
     from edmd.pipeline.sweep_plan import get_key, set_key
 
-    values = {key: int(get_key(scene, key)) for key in keys}
-    g = math.gcd(*values.values())
-    steps = max(1, round(factor * g))
+    factor = collisions / scene["collisions"]
     out = copy.deepcopy(scene)
-    for key, value in values.items():
-        set_key(out, key, value // g * steps)
-    return out, steps / g
+    for key in keys:
+        if key not in ("transient", "collisions"):
+            set_key(out, key, max(1, round(get_key(scene, key) * factor)))
+    unit = get_key(out, unit_key) if unit_key in keys else 1
+    out["transient"] = max(1, round(transient / unit)) * unit
+    out["collisions"] = max(1, round(collisions / unit)) * unit
+    return out, out["collisions"] / scene["collisions"]

@@ -66,6 +66,20 @@ def analyse_point(point: dict, files, scratch: str, disks_per_cell: int):
     return {k: v for k, v in out.items() if k != "clustering"}, out.get("clustering")
 
 
+def mean_log_energy(point: dict, seeds, collisions: int):
+    """(n, ensemble-mean ln E(n) - ln E(0)) over `collisions` collisions of the point's run
+    for these seeds, recording the energy only (the probes of the runs at equal cooling)."""
+    import numpy as np
+
+    from edmd import simulate
+
+    spec = dict(point["spec"], collisions=collisions, snapshot_every=0, snapshot_start=0,
+                trace_every=0, trace_start=0, trace_disks=[])
+    logs = [simulate(RunSpec.from_dict({**spec, "seed": seed})).log_E for seed in seeds]
+    mean = np.mean([log - log[0] for log in logs], axis=0)
+    return np.arange(mean.size) * spec["log_energy_stride"], mean
+
+
 def own_measures(scene: str, point: dict, rows: dict, cluster) -> dict:
     """{measure: (value, error, null)} of a point from its own rows (no control: the
     measures against the control are NaN)."""
