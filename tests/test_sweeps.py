@@ -438,6 +438,8 @@ def test_a_sized_sweep_runs_its_own_scenes_and_pairs_each_n_with_its_reference()
     # its own, its control the sized elastic twin.
     assert not any(p.reused for p in points)
     assert all(p.scene.endswith("_sized") for p in points)
+    assert plan.same_as == {p.scene: "paper_tight" for p in points
+                            if p.n_disks == 64 and p.values["tangential_restitution"] == 0.5}
     by = {(p.n_disks, p.values["tangential_restitution"]): p for p in points}
     assert by[(256, 0.5)].control == by[(256, 1.0)].scene
     pairs = cooling_pairs(plan, "s", {**c["scenes"], **plan.scenes})
@@ -507,3 +509,13 @@ def test_the_size_conclusion_follows_the_numbers():
     tex = latex_section({"size": _size_rows(0.05, 0.6)}, stats, {})
     assert r"\paragraph{Size or age (size, tight reading).}" in tex
     assert "Size or age: both" in tex
+
+
+def test_an_inconclusive_pdf_claim_says_how_many_seeds_would_resolve_it():
+    from edmd.pipeline.sweep_table import resolution_note
+
+    thresholds = dict(sigmas=2.0, kurtosis_resolution=0.5)
+    # 10 seeds, error 0.42: 2 errors = 0.84 > 0.5; error 0.25 needs 10 (0.42/0.25)^2 -> 29.
+    assert resolution_note(0.42, 10, thresholds) == (
+        "inconclusive: 10 seeds give ± 0.42; 29 needed for 2 errors within 0.5")
+    assert resolution_note(0.2, 10, thresholds) == ""  # resolved: not limited by seeds

@@ -253,3 +253,7 @@ SWEEP_PAPER_SCENES = [
     for scene in [pair.get(role)]
     if scene
 ]
+# ... and the sized points that run one of them again with more seeds.
+SWEEP_PAPER_SCENES += [
+    sized for sized, scene in SWEEP_PLAN.same_as.items() if scene in SWEEP_PAPER_SCENES
+]

@@ -53,6 +53,7 @@ class SweepPlan:
     points: dict = field(default_factory=dict)  # {sweep: [Point]}
     per_disk: dict = field(default_factory=dict)  # {sweep: [keys]}
     bases: dict = field(default_factory=dict)  # {sweep: base scene name}
+    same_as: dict = field(default_factory=dict)  # {sized scene: config scene it runs again}
 
     def scene_names(self, sweep: str, reused: bool | None = None) -> list[str]:
         return [p.scene for p in self.points[sweep] if reused is None or p.reused == reused]
@@ -163,6 +164,7 @@ def expand_sweeps(sweeps: dict, scenes: dict, schema, analysis: dict) -> SweepPl
     schema = load_schema(schema)
     plan = SweepPlan()
     by_content = {canonical(s): name for name, s in scenes.items()}
+    config_scenes = dict(by_content)
     for sweep, cfg in (sweeps or {}).items():
         base_name = cfg.get("base")
         if base_name not in scenes:
@@ -209,6 +211,8 @@ def expand_sweeps(sweeps: dict, scenes: dict, schema, analysis: dict) -> SweepPl
                                       "names a different scene")
                 by_content[content] = name
                 plan.scenes[name] = scene
+                if sized and canonical(scene) in config_scenes:
+                    plan.same_as[name] = config_scenes[canonical(scene)]
             if any(p.scene == name for p in points):
                 continue  # two entries describing one scene: run once
             points.append(Point(scene=name, values=values, n_disks=n,

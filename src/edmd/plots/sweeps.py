@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from edmd.pipeline.sweep_table import COLLISIONS, COOLING
 from edmd.plots.style import use_style
 
 SYMBOLS = {"reproduced": ("o", "reproduced"), "not reproduced": ("x", "not reproduced"),
@@ -158,26 +159,38 @@ def size_figure(rows, measures, title, paper_scenes=()):
     fig, axes = plt.subplots(n_rows, cols, figsize=(7.2, 2.3 * n_rows + 0.6), squeeze=False)
     colours = {"tight": "C0", "literal": "C1"}
     seeds = sorted({int(r["seeds"]) for r in rows})
-    fig.suptitle(f"{title}: phi = {rows[0]['phi']:g}, {', '.join(map(str, seeds))} seeds per "
-                 f"point, transient {rows[0]['transient_per_disk']:g} + observation "
-                 f"{rows[0]['collisions_per_disk']:g} collisions per disk")
+    seeds_text = (f"{seeds[0]}" if len(seeds) == 1 else f"{seeds[0]}-{seeds[-1]}")
+    equal = [r for r in rows if r.get("family", COLLISIONS) == COLLISIONS]
+    cooled = any(r.get("family") == COOLING for r in rows)
+    fig.suptitle(f"{title}: phi = {rows[0]['phi']:g}, {seeds_text} seeds per point, "
+                 f"transient {equal[0]['transient_per_disk']:g} + observation "
+                 f"{equal[0]['collisions_per_disk']:g} collisions per disk")
+    styles = {(COLLISIONS, False): dict(marker="o", ls="-"),
+              (COOLING, False): dict(marker="^", ls="-."),
+              (COLLISIONS, True): dict(marker="s", ls=":", mfc="white")}
     for k, measure in enumerate(measures):
         ax = axes[k // cols][k % cols]
         for geometry, colour in colours.items():
-            for elastic in (False, True):
+            for (family, elastic), style in styles.items():
                 pts = sorted((r for r in _select(rows, measure=measure, geometry=geometry)
-                              if (r["e"] == 1.0) == elastic and _finite(r["value"])),
+                              if (r["e"] == 1.0) == elastic and _finite(r["value"])
+                              and r.get("family", COLLISIONS) == family),
                              key=lambda r: r["n_disks"])
+                if family == COOLING and pts:  # from the reference: the N without a twin
+                    twins = {r["n_disks"] for r in pts}
+                    pts = sorted(pts + [
+                        r for r in _select(rows, measure=measure, geometry=geometry)
+                        if r["e"] < 1 and r.get("family", COLLISIONS) == COLLISIONS
+                        and r["n_disks"] not in twins], key=lambda r: r["n_disks"])
                 if not pts:
                     continue
                 n = [r["n_disks"] for r in pts]
                 v = [r["value"] for r in pts]
                 err = [r["error"] if _finite(r["error"]) else 0 for r in pts]
-                ax.errorbar(n, v, yerr=err, color=colour, marker="o" if not elastic else "s",
-                            mfc=colour if not elastic else "white", ls="-" if not elastic
-                            else ":", lw=1)
+                ax.errorbar(n, v, yerr=err, color=colour, lw=1,
+                            **{"mfc": colour, **style})
                 nulls = [r["null"] for r in pts]
-                if not elastic and all(_finite(x) for x in nulls):
+                if not elastic and family == COLLISIONS and all(_finite(x) for x in nulls):
                     ax.plot(n, nulls, color=colour, ls="--", lw=0.8)
                 for r in pts:
                     if r["verdict"] == "not reproduced":
@@ -194,6 +207,9 @@ def size_figure(rows, measures, title, paper_scenes=()):
         axes[k // cols][k % cols].set_axis_off()
     handles = [Line2D([], [], color=c, marker="o", label=f"{g}, e = {rows_e(rows)}")
                for g, c in colours.items()]
+    if cooled:
+        handles.append(Line2D([], [], color="0.3", marker="^", ls="-.",
+                              label="equal cooling (ln E lost as at the base N)"))
     handles += [Line2D([], [], color="0.3", marker="s", mfc="white", ls=":",
                        label="e = 1 control"),
                 Line2D([], [], color="0.3", ls="--", label="null model"),
