@@ -105,9 +105,9 @@ def tables(scenes, control):
                  drift_null_slope=-2.1, drift_null_slope_err=0.03, drift_window=1280.0)
          for k in scenes}
     pdf = {k: dict(kurtosis_normalised=1.5, kurtosis_normalised_err=0.3, kurtosis_pooled=2.0,
-                   kurtosis_pooled_err=0.4) for k in scenes}
+                   kurtosis_pooled_err=0.4, seeds=10.0) for k in scenes}
     pdf[control] = dict(kurtosis_normalised=0.0, kurtosis_normalised_err=0.02,
-                        kurtosis_pooled=0.0, kurtosis_pooled_err=0.02)
+                        kurtosis_pooled=0.0, kurtosis_pooled_err=0.02, seeds=10.0)
     x = {k: dict(vortex_number=200.0, vortex_number_err=10.0, vortex_null_mean=1.6,
                  eddy_ratio=3.0, eddy_ratio_err=0.1, coherence_ratio=3.0,
                  coherence_ratio_err=0.1, lag_snapshots=20.0, lag_collisions=5120.0)
@@ -569,3 +569,19 @@ def test_the_report_story_counts_every_claim_and_escapes_the_measured_text():
     html = publish_parts(text + targets, writer_name="html",
                          settings_overrides={"report_level": 5})["html_body"]
     assert "system-message" not in html and "v~_x" in html and "|1.6| *big*" in html
+
+
+def test_an_inconclusive_pdf_claim_says_how_many_seeds_would_decide_it():
+    """Kurtosis 0.6 +- 0.4 from 10 seeds: not 2 errors from 0, and 2 errors (0.8) wider than
+    the resolution 0.5, so inconclusive; 10 (0.4 / 0.25)^2 = 26 seeds would resolve it."""
+    t = tables(["p"], "c")
+    t["pdf"]["p"].update(kurtosis_normalised=0.6, kurtosis_normalised_err=0.4)
+    (row,) = [r for r in c.build_rows({"tight": {"paper": "p", "control": "c"}}, t,
+                                      THRESHOLDS) if r["id"] == "pdf"]
+    assert row["verdict"] == INC
+    assert row["measured"].startswith(
+        "inconclusive: 10 seeds give ± 0.4; 26 needed for 2 errors within 0.5; excess kurtosis")
+    t["pdf"]["p"].update(kurtosis_normalised_err=0.1)  # resolved: no such note
+    (row,) = [r for r in c.build_rows({"tight": {"paper": "p", "control": "c"}}, t,
+                                      THRESHOLDS) if r["id"] == "pdf"]
+    assert row["verdict"] == REP and "needed" not in row["measured"]

@@ -512,7 +512,7 @@ def test_the_size_conclusion_follows_the_numbers():
 
 
 def test_an_inconclusive_pdf_claim_says_how_many_seeds_would_resolve_it():
-    from edmd.pipeline.sweep_table import resolution_note
+    from edmd.pipeline.claims import resolution_note
 
     thresholds = dict(sigmas=2.0, kurtosis_resolution=0.5)
     # 10 seeds, error 0.42: 2 errors = 0.84 > 0.5; error 0.25 needs 10 (0.42/0.25)^2 -> 29.

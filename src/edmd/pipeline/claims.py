@@ -150,6 +150,23 @@ def verdict_non_gaussian(k_inelastic, k_inelastic_err, k_elastic, k_elastic_err,
     return NOT_REPRODUCED
 
 
+def resolution_note(error, seeds, thresholds) -> str:
+    """When seeds limit the PDF claim (its error bar, `sigmas` errors, is wider than
+    `kurtosis_resolution`): what they give and how many would narrow it (the error falls as
+    1 / sqrt(seeds), edmd.pipeline.precision)."""
+    from edmd.pipeline.precision import seeds_needed
+
+    t = thresholds_of(thresholds)
+    sigmas, resolution = t["sigmas"], t["kurtosis_resolution"]
+    if not (math.isfinite(error) and seeds >= 2):
+        return ""
+    needed = seeds_needed(error, seeds, resolution / sigmas)
+    if needed <= seeds:
+        return ""
+    return (f"inconclusive: {seeds} seeds give ± {error:.2g}; {needed} needed for "
+            f"{sigmas:g} errors within {resolution:g}")
+
+
 def criterion_non_gaussian(inelastic, elastic, sigmas, gaussian_margin, resolution) -> str:
     s = _sig(sigmas)
     return (f"kurtosis at {inelastic} > {s} and at {elastic} within 0 ± ({s} + "
@@ -334,8 +351,14 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
                         sp["drift_null_slope_err"], sig))
     if paper in p and control in p:
         pp, pc = p[paper], p[control]
+        verdict = verdict_non_gaussian(pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
+                                       pc["kurtosis_normalised"], pc["kurtosis_normalised_err"],
+                                       sig, t["gaussian_margin"], t["kurtosis_resolution"])
+        limit = resolution_note(pp["kurtosis_normalised_err"], int(pp["seeds"]), t) if (
+            verdict == INCONCLUSIVE) else ""
         add("pdf", f"PDF of v~_x non-Gaussian at {ep}, Gaussian at {ec} (Fig. 5)", reading,
             f"{paper}, {control}",
+            (f"{limit}; " if limit else "") +
             f"excess kurtosis, each snapshot's v~_x over its own rms: {ep_} "
             f"{fmt(pp['kurtosis_normalised'], pp['kurtosis_normalised_err'])}, {ec_} "
             f"{fmt(pc['kurtosis_normalised'], pc['kurtosis_normalised_err'])}; pooled: "
@@ -343,10 +366,7 @@ def _rows_for(reading, paper, control, tables, t, variant=""):
             f"{fmt(pc['kurtosis_pooled'], pc['kurtosis_pooled_err'])}",
             pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
             criterion_non_gaussian(ep_, ec_, sig, t["gaussian_margin"],
-                                   t["kurtosis_resolution"]),
-            verdict_non_gaussian(pp["kurtosis_normalised"], pp["kurtosis_normalised_err"],
-                                 pc["kurtosis_normalised"], pc["kurtosis_normalised_err"], sig,
-                                 t["gaussian_margin"], t["kurtosis_resolution"]))
+                                   t["kurtosis_resolution"]), verdict)
     if paper in x and control in x:
         xp, xc = x[paper], x[control]
         lag = int(xp["lag_snapshots"])

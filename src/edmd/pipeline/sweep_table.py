@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from edmd.analysis.instability import alpha_effective, box_over_critical, critical_length
-from edmd.pipeline.claims import INCONCLUSIVE, build_rows, combined, thresholds_of
+from edmd.pipeline.claims import INCONCLUSIVE, build_rows, combined, resolution_note
 from edmd.pipeline.precision import seeds_needed
 
 NAN = float("nan")
@@ -137,20 +137,6 @@ def seeds_note(error, seeds, target) -> tuple[float, str]:
     if needed <= seeds:
         return needed, ""
     return needed, f"{seeds} seeds give ± {error:.2g}; {needed} needed for ± {target:g}"
-
-
-def resolution_note(error, seeds, thresholds) -> str:
-    """Why the PDF claim is inconclusive, when seeds limit it: its error bar (`sigmas`
-    errors) is wider than `kurtosis_resolution`, and how many seeds would narrow it."""
-    t = thresholds_of(thresholds)
-    sigmas, resolution = t["sigmas"], t["kurtosis_resolution"]
-    if not (math.isfinite(error) and seeds >= 2):
-        return ""
-    needed = seeds_needed(error, seeds, resolution / sigmas)
-    if needed <= seeds:
-        return ""
-    return (f"inconclusive: {seeds} seeds give ± {error:.2g}; {needed} needed for "
-            f"{sigmas:g} errors within {resolution:g}")
 
 
 def tidy_rows(sweep, points, tables, clustering, boxes, thresholds, precision=None) -> list[dict]:
