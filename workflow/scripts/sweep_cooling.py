@@ -21,7 +21,8 @@ from edmd.pipeline.scenes import run_spec, scene_info
 from edmd.pipeline.sweep_runs import STAGES, analyse_point, mean_log_energy, simulate_seeds
 from script_common import as_list
 
-PROBE_SEEDS = 4  # ensemble of the probes: ln E of N >= 1024 disks varies little by seed
+# The probes hold about this many disks in all (ln E of 4096 disks varies little by seed).
+PROBE_DISKS = 4096
 LONGEST = 256  # the probes stop at this many times the point's own run
 
 
@@ -52,7 +53,8 @@ def main(snakemake):
                                       source["eps"] * source["n_disks"])
         own = p.scene["transient"] + p.scene["collisions"]
         length = max(own, round(factor * own))
-        probes = seeds_of(p.scene, min(PROBE_SEEDS, int(source["seeds"])))
+        n_disks = p.scene["lx"] * p.scene["ly"]
+        probes = seeds_of(p.scene, min(-(-PROBE_DISKS // n_disks), int(source["seeds"])))
         while True:
             n, log_e = mean_log_energy(p.point, probes, length)
             end = collisions_to_drop(n, log_e, drop_end)

@@ -325,18 +325,19 @@ def _size_paragraph(sweep, pts, sigmas) -> list[str]:
     for geometry, c in size_conclusion(pts, sigmas).items():
         def values(family):
             return "; ".join(
-                f"$N={n}$: {_tex_number(p.get(SIZE_MEASURE[0]))} $\\pm$ "
+                f"$N={n:g}$: {_tex_number(p.get(SIZE_MEASURE[0]))} $\\pm$ "
                 f"{_tex_number(p.get(SIZE_MEASURE[0] + '_err'))} ({int(p['seeds'])} seeds, "
                 f"$\\Delta\\ln E={_tex_number(p.get('log_drop'))}$)"
                 for n, p in sorted(family.items()))
         text = (rf"\paragraph{{Size or age ({_tex(sweep)}, {geometry} reading).}} The excess "
                 rf"kurtosis of $\tilde v_x$ at equal collisions per disk: {values(c['collisions'])}.")
         if c["cooling"]:
-            text += (f" Observed over the same energy decay as $N={c['reference']}$ (from "
+            text += (f" Observed over the same energy decay as $N={c['reference']:g}$ (from "
                      r"where the mean $\ln E$ has fallen as far as there by the end of the "
                      "transient to where it has fallen as far as by the end): "
                      f"{values(c['cooling'])}.")
-        text += " " + " ".join(_tex(s) for s in c["sentences"])
+        measure = (_tex(SIZE_MEASURE[1]), r"the excess kurtosis of $\tilde v_x$")
+        text += " " + " ".join(_tex(s).replace(*measure) for s in c["sentences"])
         if c["notes"]:
             text += " Limited by seeds: " + "; ".join(_tex(n) for n in c["notes"]) + "."
         out += [text, ""]
