@@ -81,4 +81,4 @@ sweeps:
     jobs: 1
     precision: {kurtosis_normalised: 0.3}
     max_seeds: 12
-    equal_cooling: true
+    equal_cooling: [256]

@@ -95,9 +95,10 @@ sweeps:
     jobs: 6
   # N = 256 ... 16384 at phi = 1.1, e = 0.5 and its control, both readings, the paper's
   # protocol in collisions per disk (transient 20, observation 40, snapshots every N), and
-  # each inelastic N again over the same energy decay as N = 256 (equal_cooling). The
-  # scene's 10 seeds are a first round: each point then runs the seeds its kurtosis needs
-  # for a standard error of 0.1, at most max_seeds.
+  # at N = 1024 and 4096 each inelastic point again over the same energy decay as N = 256
+  # (equal_cooling: runs up to 100x longer, with the first round's 10 seeds; N = 16384 on a
+  # cluster, docs/cluster.md). The scene's 10 seeds are a first round: each point then
+  # runs the seeds its kurtosis needs for a standard error of 0.1, at most max_seeds.
   size:
     base: paper_tight
     points: [{lx: 16, ly: 16}, {lx: 32, ly: 32}, {lx: 64, ly: 64}, {lx: 128, ly: 128}]
@@ -109,4 +110,4 @@ sweeps:
     jobs: 4
     precision: {kurtosis_normalised: 0.1}
     max_seeds: 80
-    equal_cooling: true
+    equal_cooling: [1024, 4096]

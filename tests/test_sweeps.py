@@ -426,7 +426,7 @@ SIZE = {"s": {"base": "paper_tight", "points": [{"lx": 8, "ly": 8}, {"lx": 16, "
               "per_disk": ["transient", "collisions", "observables.energy.stride",
                            "observables.snapshots.every", "observables.traces.every"],
               "precision": {"kurtosis_normalised": 0.1}, "max_seeds": 40,
-              "equal_cooling": True}}
+              "equal_cooling": [256]}}
 
 
 def test_a_sized_sweep_runs_its_own_scenes_and_pairs_each_n_with_its_reference():
@@ -442,7 +442,7 @@ def test_a_sized_sweep_runs_its_own_scenes_and_pairs_each_n_with_its_reference()
                             if p.n_disks == 64 and p.values["tangential_restitution"] == 0.5}
     by = {(p.n_disks, p.values["tangential_restitution"]): p for p in points}
     assert by[(256, 0.5)].control == by[(256, 1.0)].scene
-    pairs = cooling_pairs(plan, "s", {**c["scenes"], **plan.scenes})
+    pairs = cooling_pairs(plan, "s", {**c["scenes"], **plan.scenes}, [256])
     assert pairs == {by[(256, 0.5)].scene: by[(64, 0.5)].scene}
 
 
@@ -450,6 +450,9 @@ def test_a_sized_sweep_runs_its_own_scenes_and_pairs_each_n_with_its_reference()
     ({"precision": {"kurtosis": 0.1}}, "precision.kurtosis: not a measure of the sweep table"),
     ({"precision": {"kurtosis_normalised": 0.1}, "max_seeds": 2},
      "max_seeds = 2: with precision, must be at least the first round's 4 seeds"),
+    ({"equal_cooling": [1024]}, "equal_cooling: N = 1024 is not a size of the sweep other "
+                                "than its base's 64 \\(64, 256\\)"),
+    ({"equal_cooling": [64]}, "N = 64 is not a size of the sweep other than its base's 64"),
 ])
 def test_a_bad_precision_names_the_sweep_and_the_key(change, message):
     with pytest.raises(ConfigError, match=message):

@@ -122,7 +122,9 @@ def sweep_result_dirs(sweep):
 
 # Equal cooling (sweeps.<name>.equal_cooling): {sweep: {point scene: reference scene}}.
 COOLING = {
-    sweep: cooling_pairs(SWEEP_PLAN, sweep, {**SCENES, **SWEEP_PLAN.scenes})
+    sweep: cooling_pairs(
+        SWEEP_PLAN, sweep, {**SCENES, **SWEEP_PLAN.scenes}, cfg["equal_cooling"]
+    )
     for sweep, cfg in config["sweeps"].items()
     if cfg.get("equal_cooling") and sweep in SWEEP_PLAN.points
 }

@@ -111,11 +111,13 @@ properties:
           default: 100
           description: the most seeds a point runs for its precision
         equal_cooling:
-          type: boolean
-          default: false
+          type: array
+          items: {type: integer, minimum: 1}
+          default: []
           description: >
-            a sweep over N also observes each inelastic point over the same energy decay as
-            its point at the base's N: lengths per disk times (eps N)_base / (eps N)
+            numbers of disks N at which a sweep over N also observes each inelastic point
+            over the same energy decay as its point at the base's N (probe runs find the
+            lengths; the runs take the base scene's seeds)
 
   analysis:
     type: object

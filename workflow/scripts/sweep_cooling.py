@@ -5,7 +5,10 @@ eps falls as the disks cluster, so the lengths are read off ln E itself
 (edmd.pipeline.precision): the reference's seeds, rerun with the energy only, give the mean
 ln E lost by the end of its transient and of its observation; probe runs of the point (a few
 of its seeds, the energy only, as long as the ratio of eps N suggests and doubled until they
-get there) give the collisions at which the point has lost as much. cooling.csv states the
+get there) give the collisions at which the point has lost as much. Large systems cool far
+more slowly once they cluster (N = 4096 in the tight box: ln E falls by 18 only after about
+6000 collisions per disk, against 60 at N = 256), so these runs take the scene's seeds (the
+first round of a precision), not the seeds the precision added. cooling.csv states the
 drops, the probes and the lengths run.
 """
 
@@ -69,7 +72,7 @@ def main(snakemake):
         start = collisions_to_drop(n, log_e, drop_transient)
         scene, used = cooling_lengths(p.scene, p.lengths, start, end - start)
         t1 = time.perf_counter()
-        seeds = int(source["seeds"])
+        seeds = p.scene["seeds"]  # the first round: these runs are 10-100x longer
         scene["seeds"] = seeds
         analysis = dict(p.point["analysis"], spectrum=dict(p.point["analysis"]["spectrum"]))
         stride = "observables.energy.stride"

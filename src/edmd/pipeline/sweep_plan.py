@@ -225,6 +225,12 @@ def expand_sweeps(sweeps: dict, scenes: dict, schema, analysis: dict) -> SweepPl
             if canonical(elastic) != canonical(scene):
                 p.control = by_content.get(canonical(
                     {"scene": elastic, **sized} if sized else elastic))
+        sizes = sorted({p.n_disks for p in points})
+        for n in cfg.get("equal_cooling") or []:
+            if n not in sizes or n == n_base:
+                raise ConfigError(f"sweeps.{sweep}.equal_cooling: N = {n} is not a size of the "
+                                  f"sweep other than its base's {n_base} "
+                                  f"({', '.join(map(str, sizes))})")
         plan.points[sweep] = points
         plan.per_disk[sweep] = per_disk
         plan.bases[sweep] = base_name
@@ -249,10 +255,10 @@ def _check_precision(sweep: str, cfg: dict, base: dict):
                           "seeds")
 
 
-def cooling_pairs(plan: SweepPlan, sweep: str, scenes: dict) -> dict:
+def cooling_pairs(plan: SweepPlan, sweep: str, scenes: dict, sizes) -> dict:
     """{point scene: reference scene} of a sweep over N with equal_cooling: every inelastic
-    point whose N is not the base's, paired with the point at the base's N that has the same
-    values otherwise."""
+    point whose N is one of `sizes` and not the base's, paired with the point at the base's N
+    that has the same values otherwise."""
     base_n = _n_disks(scenes[plan.bases[sweep]])
     points = plan.points[sweep]
     same = ("geometry", "phi", "tangential_restitution", "normal_restitution",
@@ -264,7 +270,8 @@ def cooling_pairs(plan: SweepPlan, sweep: str, scenes: dict) -> dict:
 
     refs = {key(p): p.scene for p in points if p.n_disks == base_n}
     return {p.scene: refs[key(p)] for p in points
-            if p.n_disks != base_n and not is_elastic(scenes[p.scene]) and key(p) in refs}
+            if p.n_disks != base_n and p.n_disks in sizes and not is_elastic(scenes[p.scene])
+            and key(p) in refs}
 
 
 def is_elastic(scene: dict) -> bool:
