@@ -337,7 +337,8 @@ def _size_paragraph(sweep, pts, sigmas) -> list[str]:
                      "transient to where it has fallen as far as by the end): "
                      f"{values(c['cooling'])}.")
         measure = (_tex(SIZE_MEASURE[1]), r"the excess kurtosis of $\tilde v_x$")
-        text += " " + " ".join(_tex(s).replace(*measure) for s in c["sentences"])
+        text += " " + " ".join(_tex(s).replace(*measure).rstrip(".") + "."
+                               for s in c["sentences"])
         if c["notes"]:
             text += " Limited by seeds: " + "; ".join(_tex(n) for n in c["notes"]) + "."
         out += [text, ""]
@@ -352,7 +353,8 @@ def latex_section(by_sweep: dict, stats: dict, figures: dict, sigmas: float = 2.
     desc = []
     for sweep, ps in pts.items():
         ns = ", ".join(str(n) for n in sorted({int(p["n_disks"]) for p in ps}))
-        seeds = ", ".join(str(n) for n in sorted({int(p["seeds"]) for p in ps}))
+        counts = sorted({int(p["seeds"]) for p in ps})
+        seeds = f"{counts[0]}" if len(counts) == 1 else f"{counts[0]}--{counts[-1]}"
         desc.append(rf"\texttt{{{_tex(sweep)}}} ({len(ps)} points, $N$ = {ns}, "
                     f"{seeds} seeds each)")
     out = [
