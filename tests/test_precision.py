@@ -115,4 +115,7 @@ def test_size_or_age_from_the_two_families():
     assert size_or_age(falls, flat, older, 2).startswith("age:")
     assert size_or_age(falls, falls, older, 2).startswith("both:")
     assert size_or_age(falls, flat, same, 2).startswith("neither")
+    grows = trend(1 / N, 13 - 500 / N, np.full(4, 0.5))  # at equal cooling: the reverse
+    assert size_or_age(falls, grows, older, 2).startswith(
+        "age: at equal cooling the trend with N is the reverse")
     assert "N = 4096: +0.80 ± 0.10" in size_or_age(falls, flat, older, 2)

@@ -221,9 +221,9 @@ def size_conclusion(pts, sigmas: float, measure: str = SIZE_MEASURE[0],
             sentences.append(trend_sentence(fit_q, f"At equal cooling, {what}", sigmas))
             verdict = size_or_age(fit_c, fit_q, differences, sigmas)
             sentences.append(f"Size or age: {verdict}.")
-        notes = [f"N = {p['n_disks']:g} ({p.get('family', COLLISIONS)}): {p[f'{measure}_note']}"
-                 for p in [*collisions.values(), *cooling.values()]
-                 if p.get(f"{measure}_note")]
+        notes = list(dict.fromkeys(
+            f"N = {p['n_disks']:g} ({p.get('family', COLLISIONS)}): {p[f'{measure}_note']}"
+            for p in [*collisions.values(), *cooling.values()] if p.get(f"{measure}_note")))
         out[geometry] = dict(collisions=collisions, cooling=cooling, sentences=sentences,
                              reference=base_n,
                              verdict=verdict, notes=notes, differences=differences)

@@ -90,24 +90,32 @@ def size_or_age(collisions_fit: dict, cooling_fit: dict, differences, sigmas: fl
     """Which explanation the two families support. collisions_fit, cooling_fit: trend() of
     the measure against 1/N at equal collisions per disk and at equal cooling; differences:
     [(N, cooling - collisions value, its error)] at each N the families share beyond the
-    reference."""
-    size = resolved(cooling_fit["slope"], cooling_fit["slope_err"], sigmas)
-    aged = [(n, d, e) for n, d, e in differences if resolved(d, e, sigmas)]
+    reference. A trend at equal cooling in the same direction is size; a resolved difference
+    between the families is age; a trend at equal cooling in the other direction means the
+    trend at equal collisions per disk is age, and size pulls the other way."""
     at = ", ".join(f"N = {n:g}: {d:+.2f} ± {e:.2f}" for n, d, e in differences)
     rule = (f"(a trend or a difference counts when it is more than {sigmas:g} errors from 0; "
             f"equal cooling minus equal collisions per disk: {at or 'none'})")
     if not math.isfinite(collisions_fit["slope"]) or not math.isfinite(cooling_fit["slope"]):
         return "too few sizes in one of the families to tell size from age " + rule
-    if size and aged:
-        return "both: the trend with N survives at equal cooling, and age changes it " + rule
-    if size:
-        return "size: the trend with N holds at equal cooling, and age makes no resolved " \
-               "difference " + rule
+    trend_c = resolved(collisions_fit["slope"], collisions_fit["slope_err"], sigmas)
+    trend_q = resolved(cooling_fit["slope"], cooling_fit["slope_err"], sigmas)
+    same = trend_c and trend_q and (collisions_fit["slope"] > 0) == (cooling_fit["slope"] > 0)
+    aged = any(resolved(d, e, sigmas) for _, d, e in differences)
+    if trend_q and not same and trend_c:
+        return ("age: at equal cooling the trend with N is the reverse of the one at equal "
+                "collisions per disk, so that one comes from observing the larger systems "
+                "younger, and size acts the other way " + rule)
+    if trend_q and aged:
+        return "both: the trend with N holds at equal cooling, and age changes it " + rule
+    if trend_q:
+        return ("size: the trend with N holds at equal cooling, and age makes no resolved "
+                "difference " + rule)
     if aged:
         return "age: at equal cooling no trend with N is resolved, and the families differ " \
-               + rule
-    return "neither is resolved: no trend at equal cooling and no difference between the " \
-           "families " + rule
+            + rule
+    return ("neither is resolved: no trend at equal cooling and no difference between the "
+            "families " + rule)
 
 
 def collisions_to_drop(n, log_e, drop: float):
