@@ -362,7 +362,7 @@ def _tidy(points):
             rows.append(dict(sweep="s", scene=f"p{k}", geometry=geometry, phi=phi, e=e,
                              n_disks=float(n), transient_per_disk=20.0, seeds=10.0,
                              family="equal collisions per disk", log_drop=10.0,
-                             cooling_factor=1.0, measure=m, value=float(value), error=0.01, null=1.0,
+                             cooling_factor=1.0, reference_n=math.nan, measure=m, value=float(value), error=0.01, null=1.0,
                              verdict=verdict))
     return rows
 
@@ -486,6 +486,7 @@ def _size_rows(error, cooling_shift):
             rows.append(dict(sweep="size", scene=f"n{n}{family[-1]}", geometry="tight", phi=1.1,
                              e=0.5, n_disks=float(n), transient_per_disk=20.0, seeds=40.0,
                              family=family, log_drop=11.0, cooling_factor=1.0,
+                             reference_n=256.0 if family == "equal cooling" else math.nan,
                              measure="kurtosis_normalised", value=0.1 + 250 / n + shift,
                              error=error, null=0.0, verdict="reproduced", note=""))
     return rows

@@ -56,6 +56,7 @@ def main(snakemake):
                     collisions=int(run["collisions"]))
         points.append(dict(source, scene=run["scene"], info=info, reused=False,
                            family=COOLING, cooling_factor=run["factor_used"],
+                           reference_n=p.points[run["reference"]]["n_disks"],
                            values=dict(source["values"], cooling_factor=run["factor_used"])))
         boxes[run["scene"]] = boxes[run["source"]]
     # The seeds each point ran (a precision may have added some to its first round).

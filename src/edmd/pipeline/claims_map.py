@@ -26,7 +26,7 @@ CLAIMS = {
 }
 SYMBOL = {REPRODUCED: "R", NOT_REPRODUCED: "N", INCONCLUSIVE: "?"}
 KEY = ("sweep", "scene", "geometry", "phi", "e", "n_disks", "transient_per_disk", "seeds",
-       "family", "log_drop", "cooling_factor")
+       "family", "log_drop", "cooling_factor", "reference_n")
 # The measure whose size dependence the sweeps over N conclude on.
 SIZE_MEASURE = ("kurtosis_normalised", "the excess kurtosis of v~_x")
 
@@ -197,9 +197,9 @@ def size_conclusion(pts, sigmas: float, measure: str = SIZE_MEASURE[0],
                       == COLLISIONS}
         cooling = {p["n_disks"]: p for p in inelastic if p.get("family") == COOLING}
         # The reference N has no run at equal cooling: it is its own.
-        alone = set(collisions) - set(cooling)
-        base_n = alone.pop() if cooling and len(alone) == 1 else min(collisions or [0])
-        if cooling and base_n in collisions:
+        refs = {p["reference_n"] for p in cooling.values()}
+        base_n = refs.pop() if len(refs) == 1 else None
+        if base_n in collisions:
             cooling[base_n] = collisions[base_n]
 
         def fit(family):

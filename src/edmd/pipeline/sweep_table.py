@@ -171,6 +171,8 @@ def tidy_rows(sweep, points, tables, clustering, boxes, thresholds, precision=No
                 box_width=boxes[point["scene"]][0], box_height=boxes[point["scene"]][1],
                 family=point.get("family", COLLISIONS),
                 cooling_factor=point.get("cooling_factor", 1.0),
+                # N of the point whose cooling an equal-cooling point matches.
+                reference_n=point.get("reference_n", NAN),
                 # ln E lost over the observation: eps per collision times its collisions.
                 log_drop=eps * info["collisions"] if not point["elastic"] else 0.0,
                 measure=measure, value=value, error=error, null=null, null_is=null_meaning,

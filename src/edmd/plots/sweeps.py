@@ -176,12 +176,12 @@ def size_figure(rows, measures, title, paper_scenes=()):
                               if (r["e"] == 1.0) == elastic and _finite(r["value"])
                               and r.get("family", COLLISIONS) == family),
                              key=lambda r: r["n_disks"])
-                if family == COOLING and pts:  # from the reference: the N without a twin
-                    twins = {r["n_disks"] for r in pts}
+                if family == COOLING and pts:  # from the point whose cooling they match
+                    refs = {r["reference_n"] for r in pts}
                     pts = sorted(pts + [
                         r for r in _select(rows, measure=measure, geometry=geometry)
                         if r["e"] < 1 and r.get("family", COLLISIONS) == COLLISIONS
-                        and r["n_disks"] not in twins], key=lambda r: r["n_disks"])
+                        and r["n_disks"] in refs], key=lambda r: r["n_disks"])
                 if not pts:
                     continue
                 n = [r["n_disks"] for r in pts]
