@@ -307,7 +307,7 @@ def test_the_box_over_critical_scales_with_the_box_and_sqrt_eps():
 def _tables(eps=0.004, first=0.005, second=0.003, vn=5.0, vn_control=1.0):
     d = dict(eps=eps, eps_err=1e-5, eps_dilute_limit=(1 - 0.25) / 512, eps_first_half=first,
              eps_first_half_err=1e-5, eps_second_half=second, eps_second_half_err=1e-5,
-             r_squared_min=0.99, seeds=10, transient=5120, e=0.5, r=1.0)
+             r_squared_min=0.99, seeds=10, transient=5120, e=0.5, r=1.0, log_drop=10.2)
     s = dict(slope=-2.0, slope_err=0.05, null_slope=-2.0, null_slope_err=0.05,
              drift_null_slope=-2.0, drift_null_slope_err=0.05, drift_window=1280)
     pdf = lambda k: dict(kurtosis_normalised=k, kurtosis_normalised_err=0.05,  # noqa: E731
@@ -470,8 +470,7 @@ def test_tidy_rows_say_when_seeds_limit_a_measure():
     assert row["note"] == (f"{seeds} seeds give ± {error:.2g}; {row['seeds_needed']} needed "
                            "for ± 0.01")
     assert row["family"] == "equal collisions per disk" and row["precision"] == 0.01
-    eps = next(r for r in rows if r["scene"] == "a" and r["measure"] == "eps")
-    assert row["log_drop"] == pytest.approx(eps["value"] * points[0]["info"]["collisions"])
+    assert row["log_drop"] == _tables()["dissipation"]["a"]["log_drop"]
 
 
 def _size_rows(error, cooling_shift):

@@ -78,6 +78,8 @@ def dissipation(inputs, params) -> dict:
         series["log_E_rot"] = np.array([run["energy/log_E_rot"] for run in runs])
     run_rows = table_rows.dissipation_run_rows(runs, d)
     row = table_rows.dissipation_row(info, d, run_rows)
+    # ln E lost over the observation, mean over runs (how far a run cooled while observed).
+    row["log_drop"] = float(np.mean(log_E[:, info["transient"] // stride] - log_E[:, -1]))
     return dict(series=series, runs=run_rows, row=[row])
 
 

@@ -152,7 +152,7 @@ def tidy_rows(sweep, points, tables, clustering, boxes, thresholds, precision=No
     for point in points:
         info = point["info"]
         measures = point_measures(point, tables, clustering, boxes[point["scene"]])
-        eps = measures["eps"][0]
+        log_drop = _f(tables["dissipation"].get(point["scene"], {}), "log_drop")
         for measure, (value, error, null) in measures.items():
             claim, null_meaning = MEASURES[measure]
             if point["elastic"]:
@@ -173,8 +173,7 @@ def tidy_rows(sweep, points, tables, clustering, boxes, thresholds, precision=No
                 cooling_factor=point.get("cooling_factor", 1.0),
                 # N of the point whose cooling an equal-cooling point matches.
                 reference_n=point.get("reference_n", NAN),
-                # ln E lost over the observation: eps per collision times its collisions.
-                log_drop=eps * info["collisions"] if not point["elastic"] else 0.0,
+                log_drop=log_drop,  # ln E lost over the observation (mean over seeds)
                 measure=measure, value=value, error=error, null=null, null_is=null_meaning,
                 claim=claim, verdict=v, precision=precision.get(measure, NAN),
                 seeds_needed=needed, note=note,
