@@ -85,7 +85,8 @@ def test_long_run_keeps_log_energy_and_no_overlap():
     assert run.counters["renormalisations"] >= 5
 
 
-def test_periodic_dense_run_keeps_no_overlap_across_the_seam():
+@pytest.mark.parametrize("search", ["block", "lists"])
+def test_periodic_dense_run_keeps_no_overlap_across_the_seam(search):
     """Disks in the outermost cells of a periodic box test their neighbours' images across
     the seam (a separate code path): 2e5 elastic collisions at area fraction 0.72, no pair
     closer than 2a(1 - 1e-9) under the minimum image in any snapshot. (Elastic: with e < 1
@@ -93,9 +94,14 @@ def test_periodic_dense_run_keeps_no_overlap_across_the_seam():
     phi = math.sqrt(math.pi / (2 * math.sqrt(3) * 0.72))
     spec = RunSpec(geometry="tight", phi=phi, boundary="periodic", tangential_restitution=1.0,
                    collisions=200_000, snapshot_every=10_000)
-    run = simulate(spec)
-    w, h = run.box_width, run.box_height
-    for p in run.snapshots.positions:
+    from edmd.sim.engine import Simulation
+
+    pos, vel, w, h = geometry.initial_state(spec)
+    sim = Simulation(spec, pos, vel, w, h, search=search)  # lists: this state's choice
+    assert sim.neighbour_search == search
+    sim.start()
+    sim.run_to(spec.collisions)
+    for p in sim.snap_pos:
         assert min_pair_distance(p, w, h) >= 2 * (1 - 1e-9)
 
 
@@ -266,12 +272,12 @@ def test_cell_side_follows_the_area_fraction():
     assert geometry.cell_grid(*geometry.box_size(dilute), 1e6)[:2] == (3, 3)
 
 
-def collision_sequence(spec, cell_side=None):
+def collision_sequence(spec, cell_side=None, search=None, shell=None):
     """Pairs and physical times of the first spec.collisions collisions."""
     from edmd.sim.engine import Simulation
 
     pos, vel, w, h = geometry.initial_state(spec)
-    sim = Simulation(spec, pos, vel, w, h, cell_side=cell_side)
+    sim = Simulation(spec, pos, vel, w, h, cell_side=cell_side, search=search, shell=shell)
     sim.start()
     times = []
     for k in range(1, spec.collisions + 1):
@@ -371,3 +377,102 @@ def test_a_dense_cluster_fits_into_large_cells():
     assert sim.cells[:, 0].max() > 20  # most of the cluster in one cell
     sim.run_to(500)
     assert sim.counters()["disk_collisions"] == 500
+
+
+SCHEMES = [("block", None), ("strip", None), ("lists", 0.3), ("lists", 0.8)]
+
+
+@pytest.mark.parametrize("search,shell", SCHEMES)
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+@pytest.mark.parametrize("eta", [0.03, 0.72])
+def test_every_neighbour_search_matches_brute_force(search, shell, boundary, eta):
+    """Each neighbour search (geometry.neighbour_search; forced here whatever the state
+    would choose) against the brute-force engines, dense and dilute, walls and periodic,
+    inelastic (e = 0.5): the same colliding pairs, final positions and velocities within
+    1e-9."""
+    if eta > 0.5:  # the lattice: random placement cannot reach 0.72
+        n_side = 12
+        phi = (math.sqrt(math.pi / (2 * math.sqrt(3) * eta)) if boundary == "periodic"
+               else 1.1)
+        spec = RunSpec(geometry="tight", lx=n_side, ly=n_side, phi=phi, boundary=boundary,
+                       tangential_restitution=0.5, collisions=400, record_pairs=True, seed=3)
+    else:
+        spec = RunSpec(geometry="random", n_disks=128, area_fraction=eta, boundary=boundary,
+                       tangential_restitution=0.5, collisions=100, record_pairs=True, seed=4)
+    pos0, vel0, w, h = geometry.initial_state(spec)
+    pairs, times, sim = collision_sequence(spec, search=search, shell=shell)
+    assert sim.neighbour_search == search or (search == "strip" and eta > 0.5)
+    if boundary == "walls":
+        ref_pairs, x, v = brute_force(pos0, vel0, w, h, 0.5, 1.0, spec.collisions)
+        ref_pairs = np.sort(ref_pairs, axis=1)
+    else:
+        ref_pairs, x, v = periodic_brute_force(pos0, vel0, w, h, 0.5, spec.collisions)
+    np.testing.assert_array_equal(pairs, ref_pairs)
+    gap = sim.positions_now() - x
+    if boundary == "periodic":
+        gap -= np.array([w, h]) * np.round(gap / [w, h])
+    np.testing.assert_allclose(gap, 0.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(sim.physical_velocities(), v, rtol=0, atol=1e-9)
+    if search == "lists":  # no cell crossings; lists rebuilt (the thin shell at least)
+        assert sim.counters()["cell_crossings"] == 0
+        assert sim.counters()["list_rebuilds"] > 0 or shell > 0.5
+
+
+@pytest.mark.parametrize("search", ["block", "lists"])
+def test_dense_equation_of_state_with_each_neighbour_search(search):
+    """Area fraction 0.68 (periodic elastic, N = 256, melted from the lattice): each search
+    gives the collision-virial Z of the block search within 1% (its statistical spread
+    over 1e6 collisions is ~0.3%), and both lie within 6% below Henderson's fluid
+    Z = (1 + eta^2/8) / (1 - eta)^2 = 10.33, which overestimates near freezing."""
+    from edmd.sim.engine import Simulation
+
+    def z_of(search, melt=100_000, run=1_000_000):
+        eta = 0.68
+        phi = math.sqrt(math.pi / (2 * math.sqrt(3) * eta))
+        spec = RunSpec(geometry="tight", phi=phi, boundary="periodic",
+                       tangential_restitution=1.0, collisions=melt, seed=2)
+        pos, vel, w, h = geometry.initial_state(spec)
+        sim = Simulation(spec, pos, vel, w, h, search=search)
+        sim.start()
+        sim.run_to(melt)
+        start = (sim.positions_now() % [w, h], sim.physical_velocities())
+        sim = Simulation(dataclass_replace(spec, collisions=run), *start, w, h, search=search)
+        assert sim.neighbour_search == search
+        sim.start()
+        sim.run_to(run)
+        p, v = sim.pressure(), sim.vel
+        temperature = 0.5 * (v ** 2).sum() / len(v)
+        return 1 + p["collision_virial"] / (2 * len(v) * temperature * p["elapsed_time"])
+
+    z = z_of(search)
+    assert abs(z / z_of("block") - 1) < 0.01
+    henderson = (1 + 0.68 ** 2 / 8) / (1 - 0.68) ** 2
+    assert 0.94 < z / henderson < 1.0, z
+
+
+@pytest.mark.parametrize("eta", [0.03, 0.72])
+def test_checkpoint_restores_every_neighbour_search(tmp_path, eta):
+    """Elastic periodic states whose search keeps state beside the disks (the strip's
+    candidates at 0.03, the lists and shell centres at 0.72): resumed from a checkpoint at
+    a segment boundary, the run ends bit for bit where the uninterrupted one does."""
+    from edmd.sim.engine import Simulation
+
+    if eta > 0.5:
+        phi = math.sqrt(math.pi / (2 * math.sqrt(3) * eta))
+        spec = RunSpec(geometry="tight", phi=phi, boundary="periodic",
+                       tangential_restitution=1.0, collisions=20000, segment_collisions=7000)
+    else:
+        spec = RunSpec(geometry="random", n_disks=128, area_fraction=eta, boundary="periodic",
+                       tangential_restitution=1.0, collisions=4000, segment_collisions=1500)
+    pos, vel, w, h = geometry.initial_state(spec)
+    sim = Simulation(spec, pos, vel, w, h)
+    assert sim.neighbour_search == ("lists" if eta > 0.5 else "strip")
+    sim.start()
+    sim.run_to(spec.collisions, stop_at_boundary=True)
+    sim.save_checkpoint(tmp_path / "now.h5")
+    restored = Simulation(spec, pos, vel, w, h)
+    restored.load_checkpoint(tmp_path / "now.h5")
+    sim.run_to(spec.collisions)
+    restored.run_to(spec.collisions)
+    np.testing.assert_array_equal(restored.positions_now(), sim.positions_now())
+    np.testing.assert_array_equal(restored.tally, sim.tally)

@@ -42,7 +42,11 @@ def final_state_sha1(spec, queue):
     sim.start()
     sim.run_to(spec.collisions)
     digest = hashlib.sha1()
-    for a in (sim.positions_now(), sim.physical_velocities(), sim.pairs, sim.tally,
+    # The tally's slots up to T_STALE, those it had when the hashes were pinned (the list
+    # rebuilds' slot came later; the cell schemes leave it 0).
+    assert sim.tally[K.T_STALE + 1:].sum() == 0
+    for a in (sim.positions_now(), sim.physical_velocities(), sim.pairs,
+              sim.tally[:K.T_STALE + 1],
               sim.snap_pos, sim.trace_vel, sim.clock[K.C_VIRIAL:K.C_WALL_IMPULSE + 4]):
         digest.update(np.ascontiguousarray(a).tobytes())
     return digest.hexdigest()[:12]

@@ -223,3 +223,104 @@ def queue_comparison(n_values=(256, 65536, 1_000_000), area_fractions=(0.72,),
     return rows
 
 
+
+
+# Old against new: the neighbour-search table. Elastic periodic states melted from the
+# lattice (and the paper's walled inelastic box), collisions per disk melted and timed.
+OLD_NEW_N = (256, 4096, 65536, 1_000_000)
+OLD_NEW_AREA_FRACTIONS = (0.02, 0.05, 0.45, 0.72)
+OLD_NEW_MELT = {256: 50, 4096: 10, 65536: 3, 1_000_000: 1.5}
+OLD_NEW_TIMED = {256: 2000, 4096: 200, 65536: 12, 1_000_000: 2}
+
+
+def _worker(src: str):
+    import json
+    import os
+    import subprocess
+    import sys
+
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "ab_worker.py")
+    env = dict(os.environ, PYTHONPATH=os.path.abspath(src))
+    proc = subprocess.Popen([sys.executable, path], stdin=subprocess.PIPE,
+                            stdout=subprocess.PIPE, text=True, env=env)
+    ready = json.loads(proc.stdout.readline())
+    return proc, ready["ready"]
+
+
+def old_new_comparison(old_src: str, new_src: str, n_values=OLD_NEW_N,
+                       area_fractions=OLD_NEW_AREA_FRACTIONS, rounds: int = 3,
+                       melt=OLD_NEW_MELT, timed=OLD_NEW_TIMED, walled: bool = True,
+                       log=print) -> list[dict]:
+    """Throughput of two codes (their src/ folders) on the same states, one long-lived
+    worker process per code (edmd/benchmarks/ab_worker.py): per state and round both codes
+    run it, in an order that alternates, `rounds` rounds; each row gives the best and the
+    median rate of each code (this machine drifts 10-20% over minutes and may be shared)
+    and the event mix of the new code's last run (the old one's beside it)."""
+    import json
+    import statistics
+
+    procs = {}
+    for code, src in (("old", old_src), ("new", new_src)):
+        procs[code] = _worker(src)
+        log(f"{code}: {procs[code][1]}")
+    states = [dict(n=n, area_fraction=eta, walled=False) for n in n_values for eta in area_fractions]
+    if walled and 256 in n_values:
+        states.append(dict(n=256, area_fraction=0.72, walled=True))
+    runs = {}
+    try:
+        for r in range(rounds):
+            for k, state in enumerate(states):
+                request = dict(state, melt=_per_disk(melt, state["n"]),
+                               timed=_per_disk(timed, state["n"]))
+                for code in (("old", "new") if (r + k) % 2 == 0 else ("new", "old")):
+                    proc = procs[code][0]
+                    proc.stdin.write(json.dumps(request) + "\n")
+                    proc.stdin.flush()
+                    row = json.loads(proc.stdout.readline())
+                    runs.setdefault(k, {}).setdefault(code, []).append(row)
+                    log(f"round {r} {code} {state}: "
+                        f"{row['collisions_per_cpu_second'] / 1e6:.3f} M/s")
+    finally:
+        for proc, _ in procs.values():
+            proc.stdin.close()
+            proc.wait()
+    rows = []
+    for k, state in enumerate(states):
+        old, new = runs[k]["old"], runs[k]["new"]
+        rate = {c: [x["collisions_per_cpu_second"] for x in runs[k][c]] for c in ("old", "new")}
+        row = {"N": state["n"], "area_fraction": state["area_fraction"],
+               "state": "walls, phi = 1.1, e = 0.5" if state["walled"] else "periodic, elastic",
+               "rounds": rounds}
+        for c in ("old", "new"):
+            row[f"{c}_best"] = max(rate[c])
+            row[f"{c}_median"] = statistics.median(rate[c])
+        row["ratio_best"] = row["new_best"] / row["old_best"]
+        row["ratio_median"] = row["new_median"] / row["old_median"]
+        for key in ("events_per_collision", "cell_crossings_per_collision",
+                    "stale_per_collision", "cell_side", "neighbour_search"):
+            row[f"old_{key}"] = old[-1][key]
+            row[f"new_{key}"] = new[-1][key]
+        row["same_final_positions"] = (old[-1]["final_positions_sha1"]
+                                       == new[-1]["final_positions_sha1"])
+        rows.append(row)
+    return rows
+
+
+def old_new_markdown(rows) -> str:
+    """The comparison as a Markdown table (M collisions per CPU second)."""
+    out = ["| N | area fraction | state | search (cell side) | old best | old median | "
+           "new best | new median | new/old best | new/old median | events per collision "
+           "old -> new | crossings | stale | same positions |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        out.append(
+            f"| {r['N']} | {r['area_fraction']} | {r['state']} | {r['new_neighbour_search']} "
+            f"({r['new_cell_side']:.2f}) | {r['old_best'] / 1e6:.3f} | "
+            f"{r['old_median'] / 1e6:.3f} | {r['new_best'] / 1e6:.3f} | "
+            f"{r['new_median'] / 1e6:.3f} | {r['ratio_best']:.2f} | {r['ratio_median']:.2f} | "
+            f"{r['old_events_per_collision']:.2f} -> {r['new_events_per_collision']:.2f} | "
+            f"{r['old_cell_crossings_per_collision']:.2f} -> "
+            f"{r['new_cell_crossings_per_collision']:.2f} | "
+            f"{r['old_stale_per_collision']:.2f} -> {r['new_stale_per_collision']:.2f} | "
+            f"{'yes' if r['same_final_positions'] else 'no'} |")
+    return "\n".join(out) + "\n"

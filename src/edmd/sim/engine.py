@@ -13,7 +13,8 @@ import time
 import numpy as np
 
 from edmd.sim import kernels as K
-from edmd.sim.geometry import MIN_CELL_SIDE, area_fraction, cell_grid, engine_cell_side
+from edmd.sim.geometry import (MIN_CELL_SIDE, area_fraction, cell_grid, engine_cell_side,
+                                list_shell, neighbour_search)
 from edmd.sim.spec import RunSpec, SpecError
 
 
@@ -37,17 +38,37 @@ class SimulationError(RuntimeError):
 
 class Simulation:
     def __init__(self, spec: RunSpec, positions, velocities, width: float, height: float,
-                 queue: str = "tree", cell_side: float | None = None):
+                 queue: str = "tree", cell_side: float | None = None,
+                 search: str | None = None, shell: float | None = None):
         self.spec = spec
         n = positions.shape[0]
         self.n = n
         self.width, self.height = float(width), float(height)
         periodic = spec.boundary == "periodic"
-        # Cells sized to the density (geometry.engine_cell_side) unless `cell_side` is given
-        # (tests, benchmarks); the trajectory depends on it only in round-off.
+        # The neighbour search and the cells, chosen from N and the area fraction
+        # (geometry.neighbour_search, engine_cell_side) unless given (tests, benchmarks);
+        # the trajectory depends on them only in round-off.
+        eta = area_fraction(n, width, height)
+        elastic = (spec.tangential_restitution == 1.0 and spec.normal_restitution == 1.0
+                   and not spec.rotating)
+        if search is None:
+            search = neighbour_search(n, eta, elastic)
+        if search not in ("block", "strip", "lists"):
+            raise ValueError(f"search = {search!r}: must be block, strip or lists")
+        self.shell = 0.0
+        if search == "lists":
+            self.shell = float(list_shell(eta) if shell is None else shell)
+            if cell_side is None:
+                cell_side = 2.0 * (1.0 + 2.0 * K.LIST_MARGIN) + 2.0 * self.shell
         if cell_side is None:
-            cell_side = engine_cell_side(n, area_fraction(n, width, height))
+            cell_side = engine_cell_side(n, eta, elastic)
         ncx, ncy, cw, ch = cell_grid(width, height, cell_side)
+        if search == "lists" and min(cw, ch) < cell_side:
+            search, self.shell = "block", 0.0  # a box too small for list cells
+            ncx, ncy, cw, ch = cell_grid(width, height)
+        if search == "strip" and min(cw, ch) <= MIN_CELL_SIDE:
+            search = "block"  # one-diameter cells: a crossing strip would gain nothing
+        self.neighbour_search = search
         # Plain numbers, not arrays: checkpoints hold the arrays (save_checkpoint).
         self.cell_side = max(float(cell_side), MIN_CELL_SIDE)  # the least side asked for
         self.cell_grid = (ncx, ncy, float(cw), float(ch))  # columns, rows, cell size
@@ -56,7 +77,7 @@ class Simulation:
                             f"and high (got {width:.4g} x {height:.4g})")
         rule = K.Rule(spec.tangential_restitution, spec.normal_restitution, spec.tc_duration,
                       spec.moment_of_inertia, spec.roughness_used)
-        self.box = np.array([width, height, cw, ch, *rule])  # slots: kernels.py
+        self.box = np.array([width, height, cw, ch, *rule, self.shell])  # slots: kernels.py
         if queue not in K.QUEUES:
             raise ValueError(f"queue = {queue!r}: must be one of {', '.join(K.QUEUES)}")
         self.queue = queue  # event-queue design (kernels.py); both give identical runs
@@ -71,9 +92,17 @@ class Simulation:
         # Time of each disk's last disk-disk collision (TC model only); -inf: never.
         self.last_collision = np.full(n, -np.inf)
         self.image = np.zeros((n, 2), np.int64)
-        cap = K.cell_capacity(cw, ch)
+        # Strip scheme: each disk's earliest collision found (kernels.predict_crossed).
+        self.candidate = zeros_aligned(n if search == "strip" else 0, K.CANDIDATE)
+        # List scheme: neighbour lists and shell centres (kernels, "neighbour lists").
+        listed = search == "lists"
+        self.lists = zeros_aligned((n if listed else 0, 1 + K.list_capacity(self.shell)),
+                                   np.uint32)
+        self.centre = np.zeros((n if listed else 0, 2))
+        cap = K.centre_cell_capacity(cw, ch, self.shell) if listed else K.cell_capacity(cw, ch)
         self.cells = zeros_aligned((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
         self.near = np.zeros(K.near_size(cap), np.uint32)  # scratch: a prediction's candidates
+        self.shift = np.zeros((len(self.near), 2))  # and their periodic shifts (seam cells)
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
         self.tree = zeros_aligned(K.queue_rows(n, K.QUEUES[queue]), K.NODE)  # (time, disk) rows of the queue
@@ -130,6 +159,9 @@ class Simulation:
             raise SimulationError(f"disk {full} does not fit into its cell: more than "
                                   f"{self.cells.shape[1] - 1} disk centres in one cell means "
                                   "the disks overlap")
+        if self.neighbour_search == "lists" and K.lists_build(
+                self.pack(K.State), self.pack(K.Space)) != K.DONE:
+            raise SimulationError("more neighbours than a list holds: the disks overlap")
         K.renormalise(self.pack(K.State), self.pack(K.Space), self.clock, self.target_energy)
         self._observe_now()
 
@@ -180,6 +212,10 @@ class Simulation:
                 "packing, e.g. phi = 1 with the tight geometry: raise phi; or inelastic "
                 "collapse with normal_restitution < 1: switch on the TC model with "
                 f"--tc-duration, e.g. 1e-4, or raise normal_restitution); {where}")
+        if status == K.LIST_FULL:
+            raise SimulationError(
+                f"disk {i} has more neighbours than its list holds: the disks overlap; "
+                f"after {self.step} steps")
         if status == K.CELL_FULL:
             raise SimulationError(
                 f"disk {i} does not fit into the cell it moved into: more than "
@@ -230,7 +266,8 @@ class Simulation:
         t = self.tally
         return {"disk_collisions": int(t[K.T_DISK]), "wall_hits": int(t[K.T_WALL]),
                 "cell_crossings": int(t[K.T_CELL]), "renormalisations": int(t[K.T_RENORM]),
-                "events": int(t[K.T_EVENTS]), "stale_predictions": int(t[K.T_STALE])}
+                "events": int(t[K.T_EVENTS]), "stale_predictions": int(t[K.T_STALE]),
+                "list_rebuilds": int(t[K.T_REBUILD])}
 
     def pressure(self) -> dict:
         c = self.clock

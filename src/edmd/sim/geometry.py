@@ -60,17 +60,60 @@ def cell_grid(width: float, height: float,
 # clusters, and its collisions, in the clusters, want smaller cells (2-2.75 at 0.05, one
 # diameter at 0.1). 0.5 keeps most of the first gain and little of the second loss.
 CELL_SIDE_FACTOR = 0.5
+# An elastic gas does not cluster: it stays homogeneous at every N, and with the strip
+# scheme (cell crossings that search three cells, not nine) it ran fastest at factor ~1.0
+# (docs/performance.md, "Cell crossings that search a strip"). Only below area fraction
+# DILUTE_BELOW, so every denser state keeps its grid.
+ELASTIC_CELL_SIDE_FACTOR = 1.0
+DILUTE_BELOW = 0.125
 
 
-def engine_cell_side(n: int, area_fraction: float) -> float:
+def engine_cell_side(n: int, area_fraction: float, elastic: bool = False) -> float:
     """The engine's cell side for N disks at an area fraction. N does not enter: a
     homogeneous gas ran fastest at the same side at N = 256 and 4096 (what a large box
     changes is whether a dissipative gas clusters, which depends on e and on the run's age
-    too). Larger cells mean fewer cell crossings per collision but more candidate pairs per
-    prediction; trajectories do not depend on the choice beyond round-off."""
+    too; an `elastic` one never does). Larger cells mean fewer cell crossings per collision
+    but more candidate pairs per prediction; trajectories do not depend on the choice
+    beyond round-off."""
     if area_fraction <= 0.0:
         return MIN_CELL_SIDE
+    if elastic and area_fraction < DILUTE_BELOW:
+        return max(MIN_CELL_SIDE, ELASTIC_CELL_SIDE_FACTOR * area_fraction ** (-2.0 / 3.0))
     return max(MIN_CELL_SIDE, CELL_SIDE_FACTOR * area_fraction ** (-2.0 / 3.0))
+
+
+# Neighbour lists pay in a dense elastic state (a disk rattles in its cage and rarely
+# leaves its shell) below the size from which the cell scheme's prefetching wins
+# (kernels.PREFETCH_FROM_N, which the list scheme does not have).
+LISTS_FROM = 0.65
+LISTS_BELOW_N = 32768
+LIST_SHELL = 0.8
+
+
+def neighbour_search(n: int, area_fraction: float, elastic: bool = False) -> str:
+    """How the engine searches a disk's possible partners, from N, the area fraction and
+    whether collisions conserve energy (measured: docs/performance.md, "The neighbour
+    search chosen per state"):
+    - "lists": per-disk neighbour lists with a shell (kernels, "neighbour lists"), in a
+      dense elastic state (area fraction >= LISTS_FROM) of fewer than LISTS_BELOW_N disks;
+      a dissipative one streams and shears, leaving its shells too often;
+    - "strip" below DILUTE_BELOW, where cells are wider than one diameter and most events
+      are cell crossings: the 3x3 block of cells around the disk's cell, except after a
+      crossing, when only the three cells it brings into the block are searched
+      (kernels.predict_crossed);
+    - "block", the 3x3 block at every prediction, elsewhere.
+    All give the same collisions (tests/test_engine.py against the brute-force engines);
+    the trajectories differ in round-off only."""
+    if elastic and area_fraction >= LISTS_FROM and n < LISTS_BELOW_N:
+        return "lists"
+    return "strip" if 0.0 < area_fraction < DILUTE_BELOW else "block"
+
+
+def list_shell(area_fraction: float) -> float:
+    """Shell radius of the list scheme: how far a disk moves before its list is rebuilt.
+    At area fraction 0.68-0.72 (N = 256, 4096) 0.8 ran fastest of 0.3-0.95 (fewer
+    rebuilds against more neighbours); the list radius is then 2a + 1.6."""
+    return LIST_SHELL
 
 
 def lattice_positions(lx: int, ly: int, phi: float, geometry: str, height: float) -> np.ndarray:

@@ -37,6 +37,7 @@ COLLISION = 0
 WALL = 1
 CELL = 2
 NO_EVENT = 3
+SHELL = 4  # neighbour lists: the disk leaves its shell (its list is rebuilt)
 # Directions for walls and cell crossings.
 LEFT, RIGHT, BOTTOM, TOP = 0, 1, 2, 3
 
@@ -47,6 +48,7 @@ STALLED = 2  # too many consecutive events without time advancing (jammed or col
 NO_EVENTS = 3  # no disk will ever move into anything (e.g. all velocities zero)
 NO_PROGRESS = 4  # many events but no step (e.g. a single disk with count_walls off)
 CELL_FULL = 5  # more disk centres in one cell than it can hold: the disks overlap
+LIST_FULL = 6  # more neighbours than a list holds: the disks overlap
 
 # Cell grid: row c of the int32 array `cells` is [count, member, ..., member], with room
 # for cell_capacity(...) members. A prediction copies the 3x3 block's rows into the
@@ -92,6 +94,10 @@ DISK = np.dtype([
     ("slot", np.int16),  # column of the disk in its cell's row of `cells`
     ("kind", np.int16),
 ])
+# Strip scheme only (see predict_crossed): a disk's earliest collision found since its last
+# full prediction, beside its event (which may be a cell exit): absolute time, partner and
+# the partner's count then.
+CANDIDATE = np.dtype([("time", np.float64), ("partner", np.int32), ("pcount", np.int32)])
 # A row of the event queue: (time, disk), ordered by time with ties to the lower disk.
 NODE = np.dtype([("time", np.float64), ("disk", np.int64)])
 
@@ -146,7 +152,8 @@ T_RENORM = 5
 T_LAST_I = 6  # the disks of the last event (for error messages)
 T_LAST_J = 7
 T_STALE = 8  # popped predictions whose partner had changed course (re-predicted)
-TALLY_SIZE = 9
+T_REBUILD = 9  # neighbour lists rebuilt (a disk left its shell)
+TALLY_SIZE = 10
 
 # Slots of the int64 "grid" array: ncx, ncy, periodic (read by geometry_of), count_walls,
 # queue design. Slots of the float64 "box" array: width, height, cell width, cell height
@@ -155,6 +162,7 @@ TALLY_SIZE = 9
 G_COUNT_WALLS = 3
 G_QUEUE = 4
 B_RULE = 4
+B_SHELL = 9  # neighbour lists: the shell radius (0: no lists)
 
 # The kernels' arguments: a few named tuples of arrays. numba passes a tuple's members as
 # separate arguments, so a field costs what a positional array did (same speed, measured:
@@ -165,9 +173,12 @@ B_RULE = 4
 # last disk-disk collision (TC model), its periodic image counts, and (rough disks) its
 # spin a*w in the velocity unit of vx, vy (a = 1), kept outside the DISK record (exactly one
 # cache line) and scaled with the velocities by the renormalisation; length 0 selects the
-# paper's non-rotating rule.
-State = namedtuple("State", ["disks", "event_times", "last_collision", "image", "spin"])
-Space = namedtuple("Space", ["box", "grid", "cells", "near"])  # the box and its cell grid
+# paper's non-rotating rule; and (strip scheme) each disk's CANDIDATE collision, length 0
+# with the block scheme; and (list scheme) each disk's neighbour list and shell centre,
+# length 0 otherwise (see "neighbour lists" below).
+State = namedtuple("State", ["disks", "event_times", "last_collision", "image", "spin",
+                             "candidate", "lists", "centre"])
+Space = namedtuple("Space", ["box", "grid", "cells", "near", "shift"])  # the box and its cell grid
 Queue = namedtuple("Queue", ["tree", "qslot", "leaf_base"])  # rows of either design
 Ledger = namedtuple("Ledger", ["clock", "tally"])
 Record = namedtuple("Record", ["obs", "log_e", "snap_pos", "snap_vel", "snap_unit",
@@ -177,7 +188,8 @@ Record = namedtuple("Record", ["obs", "log_e", "snap_pos", "snap_vel", "snap_uni
 # snap_spin (beside snap_vel); both have length 0 otherwise.
 # The box and its grid as scalars for predict, which the caller keeps in registers (loads
 # from the box/grid arrays could not be hoisted past the stores into the state arrays).
-Geometry = namedtuple("Geometry", ["width", "height", "cw", "ch", "ncx", "ncy", "periodic"])
+Geometry = namedtuple("Geometry", ["width", "height", "cw", "ch", "ncx", "ncy", "periodic",
+                                   "shell"])
 # The collision rule's parameters (RunSpec's names; docs/model.md: e, r, tc, kappa, beta),
 # in their box slots' order: tangential and normal restitution, the TC model's duration
 # (0: off), the moment of inertia I / (m a^2) (0: disks do not rotate) and the roughness.
@@ -371,24 +383,39 @@ def periodic_image(k, nc, size):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx, ncy,
-                        best, kind, partner):
+def nearest_across_seam(t, x, y, vx, vy, d, cells, near, shift, cx, cy, width, height,
+                        ncx, ncy, best, kind, partner):
     """The same for a disk in the outermost ring of cells of a periodic box: neighbour
-    cells across the seam are periodic images, shifted by a box length."""
+    cells across the seam are periodic images, shifted by a box length. Gathered with each
+    candidate's shift as in nearest_in_block (a loop per cell with a test per member made a
+    seam prediction several times dearer than an inner one, and at N = 256 a quarter of the
+    cells are seam cells); the disk itself is a miss with shift 0, as there."""
+    nb = 0
     for ddy in range(-1, 2):
         ky, shift_y = periodic_image(cy + ddy, ncy, height)
         for ddx in range(-1, 2):
             kx, shift_x = periodic_image(cx + ddx, ncx, width)
             row = ky * ncx + kx
-            for s in range(1, cells[row, 0] + 1):
-                j = cells[row, s]
-                if j != i:
-                    lag = t - d[j].t
-                    dx = x - (d[j].x + d[j].vx * lag + shift_x)
-                    dy = y - (d[j].y + d[j].vy * lag + shift_y)
-                    dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
-                    if dt < best:
-                        best, kind, partner = dt, COLLISION, j
+            if cells.shape[1] == 5:
+                for s in range(4):
+                    near[nb + s] = cells[row, 1 + s]
+                    shift[nb + s, 0] = shift_x
+                    shift[nb + s, 1] = shift_y
+                nb += cells[row, 0]
+            else:  # wide cells (a dilute gas): member by member
+                for s in range(1, cells[row, 0] + 1):
+                    near[nb] = cells[row, s]
+                    shift[nb, 0] = shift_x
+                    shift[nb, 1] = shift_y
+                    nb += 1
+    for k in range(nb):
+        j = near[k]
+        lag = t - d[j].t
+        dx = x - (d[j].x + d[j].vx * lag + shift[k, 0])
+        dy = y - (d[j].y + d[j].vy * lag + shift[k, 1])
+        dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+        if dt < best:
+            best, kind, partner = dt, COLLISION, j
     return best, kind, partner
 
 
@@ -410,7 +437,7 @@ def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def geometry_of(space):
     box, grid = space.box, space.grid
-    return Geometry(box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2])
+    return Geometry(box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2], box[B_SHELL])
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -423,8 +450,13 @@ def rule_of(space):
 # Not inlined: with five call sites, inlining it into each made the kernels take 28 s
 # instead of 8 s to compile, for no measurable speed.
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict(i, t, d, etime, cells, near, geo):
-    """Find disk i's earliest event after time t (disk i must be at time t)."""
+def predict(i, t, d, etime, cells, near, shift, geo, cand, lists, centre):
+    """Find disk i's earliest event after time t (disk i must be at time t). With the strip
+    scheme (`cand` of length N) the earliest collision is also kept in cand[i], exits
+    apart, for predict_crossed. With neighbour lists (`lists` of length N): predict_listed."""
+    if lists.shape[0] > 0:
+        predict_listed(i, t, d, etime, geo, lists, centre)
+        return
     width, height, cw, ch = geo.width, geo.height, geo.cw, geo.ch
     ncx, ncy, periodic = geo.ncx, geo.ncy, geo.periodic
     x = d[i].x
@@ -442,17 +474,105 @@ def predict(i, t, d, etime, cells, near, geo):
         best, kind, partner = dt, k, side
 
     # Collisions with disks in the 3x3 block of cells (cells are at least one diameter).
+    # Strip scheme: searched from inf, then compared with the exits (the same winner and
+    # ties: a collision wins only if strictly earlier).
+    strip = cand.shape[0] > 0
+    cb = np.inf if strip else best
+    ck = NO_EVENT if strip else kind
+    cp = i if strip else partner  # no candidate: i itself, whose count cannot go stale
     if periodic != 0 and (cx == 0 or cx == ncx - 1 or cy == 0 or cy == ncy - 1):
-        best, kind, partner = nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy,
-                                                  width, height, ncx, ncy, best, kind, partner)
+        cb, ck, cp = nearest_across_seam(t, x, y, vx, vy, d, cells, near, shift, cx, cy,
+                                         width, height, ncx, ncy, cb, ck, cp)
     else:
-        best, kind, partner = nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy,
-                                               ncx, ncy, best, kind, partner)
+        cb, ck, cp = nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy,
+                                      cb, ck, cp)
+    if strip:
+        cand[i].time = t + cb
+        cand[i].partner = cp
+        cand[i].pcount = d[cp].count
+        if cb < best:
+            best, kind, partner = cb, COLLISION, cp
+    else:
+        best, kind, partner = cb, ck, cp
 
     etime[i] = t + best
     d[i].kind = kind
     d[i].partner = partner
     d[i].pcount = d[partner].count if kind == COLLISION else 0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def predict_crossed(i, t, d, etime, cells, near, shift, geo, cand, side):
+    """Strip scheme: disk i has just crossed into a cell across `side` (at time t, on its
+    unchanged course). Of the block around its new cell only the three cells across that
+    side are new; every other cell was searched since i's last full prediction, so cand[i]
+    (the earliest collision found since) stands for them. A partner that changed course
+    since makes cand[i] stale, which is detected when it is popped, as any stale event (its
+    time still bounds i's other collisions: it was the earliest of them). A disk that moved
+    into one of those cells since searched i's cell itself: a cell it enters is next to it.
+    So only the strip is searched, and the event is the earlier of the strip's, cand[i]'s
+    and the new cell's exits."""
+    width, height, cw, ch = geo.width, geo.height, geo.cw, geo.ch
+    ncx, ncy, periodic = geo.ncx, geo.ncy, geo.periodic
+    x = d[i].x
+    y = d[i].y
+    vx = d[i].vx
+    vy = d[i].vy
+    cx = np.int64(d[i].cx)
+    cy = np.int64(d[i].cy)
+    best, kind, partner = exit_time(x, vx, cx, ncx, width, cw, periodic, LEFT, RIGHT)
+    dt, k, sd = exit_time(y, vy, cy, ncy, height, ch, periodic, BOTTOM, TOP)
+    if dt < best:
+        best, kind, partner = dt, k, sd
+
+    kx0, kx1, ky0, ky1 = cx - 1, cx + 1, cy - 1, cy + 1
+    if side == RIGHT:
+        kx0 = kx1
+    elif side == LEFT:
+        kx1 = kx0
+    elif side == TOP:
+        ky0 = ky1
+    else:
+        ky1 = ky0
+    cb = np.inf
+    cp = 0
+    for ky in range(ky0, ky1 + 1):
+        if periodic != 0:
+            kyw, shift_y = periodic_image(ky, ncy, height)
+        elif ky < 0 or ky >= ncy:
+            continue
+        else:
+            kyw, shift_y = ky, 0.0
+        for kx in range(kx0, kx1 + 1):
+            if periodic != 0:
+                kxw, shift_x = periodic_image(kx, ncx, width)
+            elif kx < 0 or kx >= ncx:
+                continue
+            else:
+                kxw, shift_x = kx, 0.0
+            row = kyw * ncx + kxw
+            for s in range(1, cells[row, 0] + 1):
+                j = cells[row, s]
+                lag = t - d[j].t
+                dx = x - (d[j].x + d[j].vx * lag + shift_x)
+                dy = y - (d[j].y + d[j].vy * lag + shift_y)
+                dtc = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+                if dtc < cb:
+                    cb, cp = dtc, j
+    if t + cb < cand[i].time:
+        cand[i].time = t + cb
+        cand[i].partner = cp
+        cand[i].pcount = d[cp].count
+    if cand[i].time < t + best:
+        etime[i] = cand[i].time
+        d[i].kind = COLLISION
+        d[i].partner = cand[i].partner
+        d[i].pcount = cand[i].pcount
+    else:
+        etime[i] = t + best
+        d[i].kind = kind
+        d[i].partner = partner
+        d[i].pcount = 0
 
 
 # --------------------------------------------------------------------- event queue
@@ -673,6 +793,219 @@ def grid_build(state, space):
     return -1
 
 
+
+# --------------------------------------------------------------------- neighbour lists
+# The list scheme (as in the classic Verlet-list EDMD): each disk i has a shell centre c_i
+# (its position when its list was built) and a list of the disks j with |c_i - c_j| <
+# 2a + 2 shell; while both stay within `shell` of their centres only listed pairs can touch.
+# A disk's events: a collision with a listed disk, a wall, or leaving its shell (SHELL), at
+# which its list is rebuilt around its new centre. Lists are symmetric (j in i's list iff i
+# in j's), so a disk that changes course re-predicts against every disk it can meet.
+# The cell grid holds the disks by their centres, cells at least 2a + 2 shell wide; a disk
+# changes cell only when its list is rebuilt (no cell crossings). Row i of `lists` (uint32)
+# is [count, entry, ...]; an entry is j | code << LIST_SHIFT_BITS, code = (sx + 1) | (sy + 1)
+# << 2, the periodic image (sx, sy) in box lengths of j beside i (0, 0 with walls).
+LIST_SHIFT_BITS = 28
+LIST_INDEX_MASK = (1 << LIST_SHIFT_BITS) - 1
+LIST_MARGIN = 1e-9  # on the list radius: a shell exit found a hair late by round-off
+
+
+def list_capacity(shell):
+    """Most neighbours a list holds: the listed disks lie within 2a + 3 shell + a of c_i,
+    each with area pi a^2 of that circle's, which also holds disk i."""
+    return int((3.0 + 3.0 * shell + 1e-6) ** 2)
+
+
+def centre_cell_capacity(cw, ch, shell):
+    """Most shell centres a cw x ch cell can hold: centres are at least 2a - 2 shell apart
+    (the squares bound of cell_capacity, squares of side (2a - 2 shell) / sqrt(2))."""
+    gap = 2.0 - 2.0 * shell
+    square = gap / math.sqrt(2.0) * (1.0 - 1e-6)
+    squares = (int(cw / square) + 1) * (int(ch / square) + 1)
+    area = int((cw + gap) * (ch + gap) / (math.pi * 0.25 * gap * gap) + 1.0)
+    return min(squares, area)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def wall_time(p, v, size, low_side, high_side):
+    """(time, kind, side) of the next wall hit along one axis of a walled box."""
+    up = v > 0.0
+    dt = max(((size - RADIUS if up else RADIUS) - p) / v, 0.0)
+    moving = v != 0.0
+    return ((dt if moving else np.inf), (WALL if moving else NO_EVENT),
+            ((high_side if up else low_side) if moving else -1))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def list_entry(j, sx, sy):
+    return np.uint32(j | (((sx + 1) | ((sy + 1) << 2)) << LIST_SHIFT_BITS))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def predict_listed(i, t, d, etime, geo, lists, centre):
+    """predict with neighbour lists: walls, the shell exit, the listed disks."""
+    x = d[i].x
+    y = d[i].y
+    vx = d[i].vx
+    vy = d[i].vy
+    best, kind, partner = np.inf, NO_EVENT, -1
+    if geo.periodic == 0:
+        best, kind, partner = wall_time(x, vx, geo.width, LEFT, RIGHT)
+        dt, k, side = wall_time(y, vy, geo.height, BOTTOM, TOP)
+        if dt < best:
+            best, kind, partner = dt, k, side
+    # Leaving the shell: |r - c + v tau| = shell, the positive root (stable form); a disk a
+    # hair outside by round-off leaves at once.
+    ex = x - centre[i, 0]
+    ey = y - centre[i, 1]
+    a = vx * vx + vy * vy
+    b = ex * vx + ey * vy
+    c = ex * ex + ey * ey - geo.shell * geo.shell
+    root = math.sqrt(max(b * b - a * c, 0.0))
+    tau = -c / (b + root) if b > 0.0 else (root - b) / a
+    if c >= 0.0:
+        tau = 0.0
+    if a > 0.0 and tau < best:
+        best, kind, partner = tau, SHELL, -1
+    width, height = geo.width, geo.height
+    for k in range(1, lists[i, 0] + 1):
+        e = lists[i, k]
+        j = e & LIST_INDEX_MASK
+        code = e >> LIST_SHIFT_BITS
+        shift_x = np.float64(np.int64(code & 3) - 1) * width
+        shift_y = np.float64(np.int64(code >> 2) - 1) * height
+        lag = t - d[j].t
+        dx = x - (d[j].x + d[j].vx * lag + shift_x)
+        dy = y - (d[j].y + d[j].vy * lag + shift_y)
+        dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+        if dt < best:
+            best, kind, partner = dt, COLLISION, j
+    etime[i] = t + best
+    d[i].kind = kind
+    d[i].partner = partner
+    d[i].pcount = d[partner].count if kind == COLLISION else 0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def list_remove(lists, j, i):
+    """Take i out of j's list (the last entry moves into its place)."""
+    m = lists[j, 0]
+    for k in range(1, m + 1):
+        if (lists[j, k] & LIST_INDEX_MASK) == i:
+            lists[j, k] = lists[j, m]
+            lists[j, 0] = m - 1
+            return
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def list_gather(i, d, cells, lists, centre, geo, only_above):
+    """Add to i's list, and i to theirs, the disks whose centres are within the list
+    radius of c_i (only those above i if `only_above`: the first build, pair by pair).
+    DONE, or LIST_FULL."""
+    ncx, ncy = geo.ncx, geo.ncy
+    cx = np.int64(d[i].cx)
+    cy = np.int64(d[i].cy)
+    reach = 2.0 * (1.0 + LIST_MARGIN) + 2.0 * geo.shell
+    reach2 = reach * reach
+    cap = lists.shape[1] - 1
+    for ddy in range(-1, 2):
+        ky = cy + ddy
+        sy = 0
+        if geo.periodic != 0:
+            if ky < 0:
+                ky += ncy
+                sy = -1
+            elif ky >= ncy:
+                ky -= ncy
+                sy = 1
+        elif ky < 0 or ky >= ncy:
+            continue
+        for ddx in range(-1, 2):
+            kx = cx + ddx
+            sx = 0
+            if geo.periodic != 0:
+                if kx < 0:
+                    kx += ncx
+                    sx = -1
+                elif kx >= ncx:
+                    kx -= ncx
+                    sx = 1
+            elif kx < 0 or kx >= ncx:
+                continue
+            row = ky * ncx + kx
+            for s in range(1, cells[row, 0] + 1):
+                j = cells[row, s]
+                if j == i or (only_above and j < i):
+                    continue
+                gx = centre[i, 0] - (centre[j, 0] + sx * geo.width)
+                gy = centre[i, 1] - (centre[j, 1] + sy * geo.height)
+                if gx * gx + gy * gy < reach2:
+                    mi = lists[i, 0] + 1
+                    mj = lists[j, 0] + 1
+                    if mi > cap or mj > cap:
+                        return LIST_FULL
+                    lists[i, mi] = list_entry(j, sx, sy)
+                    lists[i, 0] = mi
+                    lists[j, mj] = list_entry(i, -sx, -sy)
+                    lists[j, 0] = mj
+    return DONE
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def centre_cell(x, y, geo):
+    cx = min(max(int(math.floor(x / geo.cw)), 0), geo.ncx - 1)
+    cy = min(max(int(math.floor(y / geo.ch)), 0), geo.ncy - 1)
+    return cx, cy
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def rebuild_list(i, d, image, cells, lists, centre, geo):
+    """Disk i left its shell (it is at the current time): wrap it into the box (periodic),
+    take it out of its neighbours' lists, centre its shell on its position, move it to that
+    centre's cell and gather its new list. DONE, CELL_FULL or LIST_FULL."""
+    if geo.periodic != 0:
+        if d[i].x >= geo.width:
+            d[i].x -= geo.width
+            image[i, 0] += 1
+        elif d[i].x < 0.0:
+            d[i].x += geo.width
+            image[i, 0] -= 1
+        if d[i].y >= geo.height:
+            d[i].y -= geo.height
+            image[i, 1] += 1
+        elif d[i].y < 0.0:
+            d[i].y += geo.height
+            image[i, 1] -= 1
+    for k in range(1, lists[i, 0] + 1):
+        list_remove(lists, lists[i, k] & LIST_INDEX_MASK, i)
+    lists[i, 0] = 0
+    centre[i, 0] = d[i].x
+    centre[i, 1] = d[i].y
+    cx, cy = centre_cell(d[i].x, d[i].y, geo)
+    if cx != d[i].cx or cy != d[i].cy:
+        cell_remove(i, geo.ncx, d, cells)
+        if not cell_insert(i, cx, cy, geo.ncx, d, cells):
+            return CELL_FULL
+    return list_gather(i, d, cells, lists, centre, geo, False)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def lists_build(state, space):
+    """Every disk's list around its present position (after grid_build): DONE or
+    LIST_FULL."""
+    d, lists, centre = state.disks, state.lists, state.centre
+    geo = geometry_of(space)
+    for i in range(d.shape[0]):
+        centre[i, 0] = d[i].x
+        centre[i, 1] = d[i].y
+        lists[i, 0] = 0
+    for i in range(d.shape[0]):
+        status = list_gather(i, d, space.cells, lists, centre, geo, True)
+        if status != DONE:
+            return status
+    return DONE
+
+
 # --------------------------------------------------------------------- renormalisation
 @njit(cache=True, error_model="numpy", _nrt=False)
 def renormalise(state, space, clock, target_energy):
@@ -722,7 +1055,8 @@ def predict_all(state, space, queue, t):
     d, etime = state.disks, state.event_times
     geo = geometry_of(space)
     for i in range(d.shape[0]):
-        predict(i, t, d, etime, space.cells, space.near, geo)
+        predict(i, t, d, etime, space.cells, space.near, space.shift, geo, state.candidate,
+                state.lists, state.centre)
     queue_build(queue.tree, queue.qslot, queue.leaf_base, space.grid[G_QUEUE], etime,
                 d.shape[0])
 
@@ -1101,8 +1435,9 @@ def run_segment(n_stop, state, space, queue, ledger, record):
     next events and update the queue; at each step, observe. From N = PREFETCH_FROM_N on,
     the pipeline's prefetches (large-N pipeline, above) run beside it and change no
     result."""
-    d, etime, image = state.disks, state.event_times, state.image
-    cells, near = space.cells, space.near
+    d, etime, image, cand = state.disks, state.event_times, state.image, state.candidate
+    lists, centre = state.lists, state.centre
+    cells, near, shift = space.cells, space.near, space.shift
     q, qslot, leaf_base = queue.tree, queue.qslot, queue.leaf_base
     design, count_walls = space.grid[G_QUEUE], space.grid[G_COUNT_WALLS]
     clock, tally = ledger.clock, ledger.tally
@@ -1128,7 +1463,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             # event, so neither the clock nor the detectors see it.
             tally[T_STALE] += 1
             advance(d, i, t_event)
-            predict(i, t_event, d, etime, cells, near, geo)
+            predict(i, t_event, d, etime, cells, near, shift, geo, cand, lists, centre)
             if ahead:
                 prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
             queue_update(q, qslot, leaf_base, design, etime, i)
@@ -1152,15 +1487,25 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             reflect(d, i, j, clock)
             tally[T_WALL] += 1
             tally[T_LAST_J] = -1 - j
+        elif kind == SHELL:
+            status = rebuild_list(i, d, image, cells, lists, centre, geo)
+            if status != DONE:
+                return stop(status, t, det, clock)
+            tally[T_REBUILD] += 1
         elif cross_cell(d, i, j, image, cells, geo):
             tally[T_CELL] += 1
         else:
             return stop(CELL_FULL, t, det, clock)
-        predict(i, t, d, etime, cells, near, geo)
+        # A stale candidate would only come back as a stale event: predict in full now.
+        if kind == CELL and cand.shape[0] > 0 and (d[cand[i].partner].count
+                                                   == cand[i].pcount):
+            predict_crossed(i, t, d, etime, cells, near, shift, geo, cand, j)
+        else:
+            predict(i, t, d, etime, cells, near, shift, geo, cand, lists, centre)
         if ahead:
             prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
         if kind == COLLISION:
-            predict(j, t, d, etime, cells, near, geo)
+            predict(j, t, d, etime, cells, near, shift, geo, cand, lists, centre)
             queue_update_pair(q, qslot, leaf_base, design, etime, i, j)
         else:
             queue_update(q, qslot, leaf_base, design, etime, i)

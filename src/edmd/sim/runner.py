@@ -131,7 +131,11 @@ def collect(sim: Simulation, positions, velocities, width, height) -> Run:
     spec = sim.spec
     rate = sim.counters()["disk_collisions"] / sim.wall_time if sim.wall_time > 0 else 0.0
     run = Run(spec=spec, attrs={"wall_time_s": sim.wall_time, "collisions_per_second": rate,
-                                "git_commit": git_commit(), "complete": True},
+                                "git_commit": git_commit(), "complete": True,
+                                # How the engine searched for partners (chosen per state).
+                                "neighbour_search": sim.neighbour_search,
+                                "cell_side": float(min(sim.cell_grid[2:])),
+                                "list_shell": sim.shell},
               box_width=width, box_height=height, initial_positions=positions,
               initial_velocities=velocities, counters=sim.counters(),
               final_positions=sim.positions_now(), final_velocities=sim.vel.copy())
