@@ -85,7 +85,7 @@ def engine_cell_side(n: int, area_fraction: float, elastic: bool = False) -> flo
 # Neighbour lists pay in a dense elastic state (a disk rattles in its cage and rarely
 # leaves its shell) below the size from which the cell scheme's prefetching wins
 # (kernels.PREFETCH_FROM_N, which the list scheme does not have).
-LISTS_FROM = 0.65
+LISTS_FROM = 0.6
 LISTS_BELOW_N = 32768
 LIST_SHELL = 0.8
 
@@ -111,7 +111,7 @@ def neighbour_search(n: int, area_fraction: float, elastic: bool = False) -> str
 
 def list_shell(area_fraction: float) -> float:
     """Shell radius of the list scheme: how far a disk moves before its list is rebuilt.
-    At area fraction 0.68-0.72 (N = 256, 4096) 0.8 ran fastest of 0.3-0.95 (fewer
+    At area fraction 0.6-0.72 (N = 256, 4096) 0.8 ran fastest of 0.3-0.95 (fewer
     rebuilds against more neighbours); the list radius is then 2a + 1.6."""
     return LIST_SHELL
 

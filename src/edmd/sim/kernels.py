@@ -450,13 +450,10 @@ def rule_of(space):
 # Not inlined: with five call sites, inlining it into each made the kernels take 28 s
 # instead of 8 s to compile, for no measurable speed.
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict(i, t, d, etime, cells, near, shift, geo, cand, lists, centre):
+def predict(i, t, d, etime, cells, near, shift, geo, cand):
     """Find disk i's earliest event after time t (disk i must be at time t). With the strip
     scheme (`cand` of length N) the earliest collision is also kept in cand[i], exits
     apart, for predict_crossed. With neighbour lists (`lists` of length N): predict_listed."""
-    if lists.shape[0] > 0:
-        predict_listed(i, t, d, etime, geo, lists, centre)
-        return
     width, height, cw, ch = geo.width, geo.height, geo.cw, geo.ch
     ncx, ncy, periodic = geo.ncx, geo.ncy, geo.periodic
     x = d[i].x
@@ -841,7 +838,9 @@ def list_entry(j, sx, sy):
     return np.uint32(j | (((sx + 1) | ((sy + 1) << 2)) << LIST_SHIFT_BITS))
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+# Inlined into predict_any (called through predict, as a second call with all of predict's
+# arguments, a list prediction took twice as long).
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def predict_listed(i, t, d, etime, geo, lists, centre):
     """predict with neighbour lists: walls, the shell exit, the listed disks."""
     x = d[i].x
@@ -884,6 +883,15 @@ def predict_listed(i, t, d, etime, geo, lists, centre):
     d[i].kind = kind
     d[i].partner = partner
     d[i].pcount = d[partner].count if kind == COLLISION else 0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def predict_any(i, t, d, etime, cells, near, shift, geo, cand, lists, centre):
+    """Disk i's next event, by the state's neighbour search."""
+    if lists.shape[0] > 0:
+        predict_listed(i, t, d, etime, geo, lists, centre)
+    else:
+        predict(i, t, d, etime, cells, near, shift, geo, cand)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -1055,8 +1063,8 @@ def predict_all(state, space, queue, t):
     d, etime = state.disks, state.event_times
     geo = geometry_of(space)
     for i in range(d.shape[0]):
-        predict(i, t, d, etime, space.cells, space.near, space.shift, geo, state.candidate,
-                state.lists, state.centre)
+        predict_any(i, t, d, etime, space.cells, space.near, space.shift, geo,
+                    state.candidate, state.lists, state.centre)
     queue_build(queue.tree, queue.qslot, queue.leaf_base, space.grid[G_QUEUE], etime,
                 d.shape[0])
 
@@ -1463,7 +1471,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             # event, so neither the clock nor the detectors see it.
             tally[T_STALE] += 1
             advance(d, i, t_event)
-            predict(i, t_event, d, etime, cells, near, shift, geo, cand, lists, centre)
+            predict_any(i, t_event, d, etime, cells, near, shift, geo, cand, lists, centre)
             if ahead:
                 prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
             queue_update(q, qslot, leaf_base, design, etime, i)
@@ -1501,11 +1509,11 @@ def run_segment(n_stop, state, space, queue, ledger, record):
                                                    == cand[i].pcount):
             predict_crossed(i, t, d, etime, cells, near, shift, geo, cand, j)
         else:
-            predict(i, t, d, etime, cells, near, shift, geo, cand, lists, centre)
+            predict_any(i, t, d, etime, cells, near, shift, geo, cand, lists, centre)
         if ahead:
             prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
         if kind == COLLISION:
-            predict(j, t, d, etime, cells, near, shift, geo, cand, lists, centre)
+            predict_any(j, t, d, etime, cells, near, shift, geo, cand, lists, centre)
             queue_update_pair(q, qslot, leaf_base, design, etime, i, j)
         else:
             queue_update(q, qslot, leaf_base, design, etime, i)
