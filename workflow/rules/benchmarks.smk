@@ -34,6 +34,16 @@ BENCH_CONFIG = dict(
         queues=["tree", "heap"],
         brute_force_collisions=300,
     ),
+    # Old code against new (bench_neighbours): elastic periodic states melted from the
+    # lattice and the paper's walled inelastic box; collisions per disk melted and timed.
+    neighbours=dict(
+        baseline="a78f850",
+        n_values=[256, 4096, 65536, 1_000_000],
+        area_fractions=[0.02, 0.05, 0.45, 0.72],
+        rounds=3,
+        melt={256: 50, 4096: 10, 65536: 3, 1_000_000: 1.5},
+        timed={256: 2000, 4096: 200, 65536: 12, 1_000_000: 1},
+    ),
     stress=dict(
         long=dict(collisions=100_000_000, chunks=100, budget_mb=1000, lx=None, ly=None),
         large=dict(collisions=20_000_000, chunks=10, budget_mb=1500, lx=1000, ly=1000),
@@ -151,6 +161,27 @@ rule bench_engine:
         "../scripts/bench_engine.py"
 
 
+rule bench_neighbours:
+    input:
+        code_of("bench_neighbours.py"),
+        worker="src/edmd/benchmarks/ab_worker.py",  # run as a script, not imported
+    output:
+        table=f"{BENCH}/neighbour_search.csv",
+        markdown=f"{BENCH}/neighbour_search.md",
+    log:
+        f"{LOGS}/benchmarks/neighbour_search.log",
+    conda:
+        "../envs/edmd.yaml"
+    threads: 1
+    resources:
+        runtime=120,
+        mem_mb=6000,
+    params:
+        **BENCH_CONFIG["neighbours"],
+    script:
+        "../scripts/bench_neighbours.py"
+
+
 rule bench_stress:
     input:
         code_of("bench_stress.py"),
@@ -253,5 +284,7 @@ rule benchmarks:
         f"{BENCH}/estimators.csv",
         f"{BENCH}/accuracy.csv",
         f"{BENCH}/engine.csv",
+        f"{BENCH}/neighbour_search.csv",
+        f"{BENCH}/neighbour_search.md",
         f"{BENCH}/rule_times.csv",
         expand(f"{BENCH}/stress_{{kind}}_summary.csv", kind=["long", "large"]),
