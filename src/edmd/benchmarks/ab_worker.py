@@ -65,6 +65,7 @@ def measure(request: dict) -> dict:
         "cell_crossings_per_collision": d["cell_crossings"] / col,
         "stale_per_collision": d["stale_predictions"] / col,
         "wall_hits_per_collision": d["wall_hits"] / col,
+        "list_rebuilds_per_collision": d.get("list_rebuilds", 0) / col,
         "neighbour_search": getattr(sim, "neighbour_search", "block"),
         "cell_side": float(min(getattr(sim, "cell_grid", (0, 0, 2.0, 2.0))[2:])),
         "final_positions_sha1": digest[:12],

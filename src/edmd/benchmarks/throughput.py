@@ -297,7 +297,8 @@ def old_new_comparison(old_src: str, new_src: str, n_values=OLD_NEW_N,
         row["ratio_best"] = row["new_best"] / row["old_best"]
         row["ratio_median"] = row["new_median"] / row["old_median"]
         for key in ("events_per_collision", "cell_crossings_per_collision",
-                    "stale_per_collision", "cell_side", "neighbour_search"):
+                    "stale_per_collision", "list_rebuilds_per_collision", "cell_side",
+                    "neighbour_search"):
             row[f"old_{key}"] = old[-1][key]
             row[f"new_{key}"] = new[-1][key]
         row["same_final_positions"] = (old[-1]["final_positions_sha1"]
@@ -310,8 +311,8 @@ def old_new_markdown(rows) -> str:
     """The comparison as a Markdown table (M collisions per CPU second)."""
     out = ["| N | area fraction | state | search (cell side) | old best | old median | "
            "new best | new median | new/old best | new/old median | events per collision "
-           "old -> new | crossings | stale | same positions |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "old -> new | crossings | stale | list rebuilds | same positions |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(
             f"| {r['N']} | {r['area_fraction']} | {r['state']} | {r['new_neighbour_search']} "
@@ -322,5 +323,6 @@ def old_new_markdown(rows) -> str:
             f"{r['old_cell_crossings_per_collision']:.2f} -> "
             f"{r['new_cell_crossings_per_collision']:.2f} | "
             f"{r['old_stale_per_collision']:.2f} -> {r['new_stale_per_collision']:.2f} | "
+            f"{r['new_list_rebuilds_per_collision']:.3f} | "
             f"{'yes' if r['same_final_positions'] else 'no'} |")
     return "\n".join(out) + "\n"

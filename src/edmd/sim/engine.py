@@ -102,7 +102,6 @@ class Simulation:
         cap = K.centre_cell_capacity(cw, ch, self.shell) if listed else K.cell_capacity(cw, ch)
         self.cells = zeros_aligned((ncx * ncy, 1 + cap), np.int32)  # [count, members...]
         self.near = np.zeros(K.near_size(cap), np.uint32)  # scratch: a prediction's candidates
-        self.shift = np.zeros((len(self.near), 2))  # and their periodic shifts (seam cells)
         self.event_times = zeros_aligned(K.event_time_rows(n), np.float64)
         self.leaf_base = K.leaf_base_for(n)
         self.tree = zeros_aligned(K.queue_rows(n, K.QUEUES[queue]), K.NODE)  # (time, disk) rows of the queue

@@ -13,7 +13,11 @@ The algorithm (one predicted event per disk, as in Rapaport's and Smallenburg's 
 - a collision prediction stores the partner's collision counter; if the partner collided
   since, the event is stale and the disk re-predicts at that moment (any earlier event of
   it with a changed partner was found by that partner itself);
-- disks are moved lazily: (x, y) of a DISK row is the position at the row's local time t.
+- disks are moved lazily: (x, y) of a DISK row is the position at the row's local time t;
+- a disk's possible partners are found by one of three searches, chosen per state by
+  geometry.neighbour_search: the 3x3 block of cells ("block"), the same with cell crossings
+  that search only the cells they bring in ("strip", predict_crossed), or neighbour lists
+  with a shell ("lists", predict_listed).
 
 Notation (docs/model.md): g = v_i - v_j, n the unit vector from i to j, r the normal and e the
 tangential restitution. Radius a = 1, so contact distance sigma = 2.
@@ -178,7 +182,7 @@ B_SHELL = 9  # neighbour lists: the shell radius (0: no lists)
 # length 0 otherwise (see "neighbour lists" below).
 State = namedtuple("State", ["disks", "event_times", "last_collision", "image", "spin",
                              "candidate", "lists", "centre"])
-Space = namedtuple("Space", ["box", "grid", "cells", "near", "shift"])  # the box and its cell grid
+Space = namedtuple("Space", ["box", "grid", "cells", "near"])  # the box and its cell grid
 Queue = namedtuple("Queue", ["tree", "qslot", "leaf_base"])  # rows of either design
 Ledger = namedtuple("Ledger", ["clock", "tally"])
 Record = namedtuple("Record", ["obs", "log_e", "snap_pos", "snap_vel", "snap_unit",
@@ -383,39 +387,24 @@ def periodic_image(k, nc, size):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def nearest_across_seam(t, x, y, vx, vy, d, cells, near, shift, cx, cy, width, height,
-                        ncx, ncy, best, kind, partner):
+def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx, ncy,
+                        best, kind, partner):
     """The same for a disk in the outermost ring of cells of a periodic box: neighbour
-    cells across the seam are periodic images, shifted by a box length. Gathered with each
-    candidate's shift as in nearest_in_block (a loop per cell with a test per member made a
-    seam prediction several times dearer than an inner one, and at N = 256 a quarter of the
-    cells are seam cells); the disk itself is a miss with shift 0, as there."""
-    nb = 0
+    cells across the seam are periodic images, shifted by a box length."""
     for ddy in range(-1, 2):
         ky, shift_y = periodic_image(cy + ddy, ncy, height)
         for ddx in range(-1, 2):
             kx, shift_x = periodic_image(cx + ddx, ncx, width)
             row = ky * ncx + kx
-            if cells.shape[1] == 5:
-                for s in range(4):
-                    near[nb + s] = cells[row, 1 + s]
-                    shift[nb + s, 0] = shift_x
-                    shift[nb + s, 1] = shift_y
-                nb += cells[row, 0]
-            else:  # wide cells (a dilute gas): member by member
-                for s in range(1, cells[row, 0] + 1):
-                    near[nb] = cells[row, s]
-                    shift[nb, 0] = shift_x
-                    shift[nb, 1] = shift_y
-                    nb += 1
-    for k in range(nb):
-        j = near[k]
-        lag = t - d[j].t
-        dx = x - (d[j].x + d[j].vx * lag + shift[k, 0])
-        dy = y - (d[j].y + d[j].vy * lag + shift[k, 1])
-        dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
-        if dt < best:
-            best, kind, partner = dt, COLLISION, j
+            for s in range(1, cells[row, 0] + 1):
+                j = cells[row, s]
+                if j != i:
+                    lag = t - d[j].t
+                    dx = x - (d[j].x + d[j].vx * lag + shift_x)
+                    dy = y - (d[j].y + d[j].vy * lag + shift_y)
+                    dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+                    if dt < best:
+                        best, kind, partner = dt, COLLISION, j
     return best, kind, partner
 
 
@@ -450,7 +439,7 @@ def rule_of(space):
 # Not inlined: with five call sites, inlining it into each made the kernels take 28 s
 # instead of 8 s to compile, for no measurable speed.
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict(i, t, d, etime, cells, near, shift, geo, cand):
+def predict(i, t, d, etime, cells, near, geo, cand):
     """Find disk i's earliest event after time t (disk i must be at time t). With the strip
     scheme (`cand` of length N) the earliest collision is also kept in cand[i], exits
     apart, for predict_crossed. With neighbour lists (`lists` of length N): predict_listed."""
@@ -478,8 +467,8 @@ def predict(i, t, d, etime, cells, near, shift, geo, cand):
     ck = NO_EVENT if strip else kind
     cp = i if strip else partner  # no candidate: i itself, whose count cannot go stale
     if periodic != 0 and (cx == 0 or cx == ncx - 1 or cy == 0 or cy == ncy - 1):
-        cb, ck, cp = nearest_across_seam(t, x, y, vx, vy, d, cells, near, shift, cx, cy,
-                                         width, height, ncx, ncy, cb, ck, cp)
+        cb, ck, cp = nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width,
+                                         height, ncx, ncy, cb, ck, cp)
     else:
         cb, ck, cp = nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy,
                                       cb, ck, cp)
@@ -499,7 +488,7 @@ def predict(i, t, d, etime, cells, near, shift, geo, cand):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def predict_crossed(i, t, d, etime, cells, near, shift, geo, cand, side):
+def predict_crossed(i, t, d, etime, cells, geo, cand, side):
     """Strip scheme: disk i has just crossed into a cell across `side` (at time t, on its
     unchanged course). Of the block around its new cell only the three cells across that
     side are new; every other cell was searched since i's last full prediction, so cand[i]
@@ -838,9 +827,10 @@ def list_entry(j, sx, sy):
     return np.uint32(j | (((sx + 1) | ((sy + 1) << 2)) << LIST_SHIFT_BITS))
 
 
-# Inlined into predict_any (called through predict, as a second call with all of predict's
-# arguments, a list prediction took twice as long).
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+# Called from the event loop itself (predict_any): called through predict, as a second call
+# with all of predict's arguments, a list prediction took twice as long; inlined into the
+# loop's four call sites it was no faster and slowed the cell schemes by 3-5%.
+@njit(cache=True, error_model="numpy", _nrt=False)
 def predict_listed(i, t, d, etime, geo, lists, centre):
     """predict with neighbour lists: walls, the shell exit, the listed disks."""
     x = d[i].x
@@ -886,12 +876,12 @@ def predict_listed(i, t, d, etime, geo, lists, centre):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def predict_any(i, t, d, etime, cells, near, shift, geo, cand, lists, centre):
+def predict_any(i, t, d, etime, cells, near, geo, cand, lists, centre):
     """Disk i's next event, by the state's neighbour search."""
     if lists.shape[0] > 0:
         predict_listed(i, t, d, etime, geo, lists, centre)
     else:
-        predict(i, t, d, etime, cells, near, shift, geo, cand)
+        predict(i, t, d, etime, cells, near, geo, cand)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -1063,8 +1053,8 @@ def predict_all(state, space, queue, t):
     d, etime = state.disks, state.event_times
     geo = geometry_of(space)
     for i in range(d.shape[0]):
-        predict_any(i, t, d, etime, space.cells, space.near, space.shift, geo,
-                    state.candidate, state.lists, state.centre)
+        predict_any(i, t, d, etime, space.cells, space.near, geo, state.candidate,
+                    state.lists, state.centre)
     queue_build(queue.tree, queue.qslot, queue.leaf_base, space.grid[G_QUEUE], etime,
                 d.shape[0])
 
@@ -1445,7 +1435,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
     result."""
     d, etime, image, cand = state.disks, state.event_times, state.image, state.candidate
     lists, centre = state.lists, state.centre
-    cells, near, shift = space.cells, space.near, space.shift
+    cells, near = space.cells, space.near
     q, qslot, leaf_base = queue.tree, queue.qslot, queue.leaf_base
     design, count_walls = space.grid[G_QUEUE], space.grid[G_COUNT_WALLS]
     clock, tally = ledger.clock, ledger.tally
@@ -1471,7 +1461,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             # event, so neither the clock nor the detectors see it.
             tally[T_STALE] += 1
             advance(d, i, t_event)
-            predict_any(i, t_event, d, etime, cells, near, shift, geo, cand, lists, centre)
+            predict_any(i, t_event, d, etime, cells, near, geo, cand, lists, centre)
             if ahead:
                 prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
             queue_update(q, qslot, leaf_base, design, etime, i)
@@ -1507,13 +1497,13 @@ def run_segment(n_stop, state, space, queue, ledger, record):
         # A stale candidate would only come back as a stale event: predict in full now.
         if kind == CELL and cand.shape[0] > 0 and (d[cand[i].partner].count
                                                    == cand[i].pcount):
-            predict_crossed(i, t, d, etime, cells, near, shift, geo, cand, j)
+            predict_crossed(i, t, d, etime, cells, geo, cand, j)
         else:
-            predict_any(i, t, d, etime, cells, near, shift, geo, cand, lists, centre)
+            predict_any(i, t, d, etime, cells, near, geo, cand, lists, centre)
         if ahead:
             prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
         if kind == COLLISION:
-            predict_any(j, t, d, etime, cells, near, shift, geo, cand, lists, centre)
+            predict_any(j, t, d, etime, cells, near, geo, cand, lists, centre)
             queue_update_pair(q, qslot, leaf_base, design, etime, i, j)
         else:
             queue_update(q, qslot, leaf_base, design, etime, i)
