@@ -257,6 +257,7 @@ rule bench_rule_times:
 rule bench_summary:
     input:
         engine=f"{BENCH}/engine.csv",
+        neighbours=f"{BENCH}/neighbour_search.csv",
         accuracy=f"{BENCH}/accuracy.csv",
         estimators=f"{BENCH}/estimators.csv",
         stress=expand(f"{BENCH}/stress_{{kind}}_summary.csv", kind=["long", "large"]),

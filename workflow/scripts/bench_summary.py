@@ -29,7 +29,8 @@ text = summary_markdown(
     read_table(snakemake.input.engine), read_table(snakemake.input.accuracy),
     read_table(snakemake.input.estimators),
     {kind: read_table(path)[0] for kind, path in zip(p.kinds, snakemake.input.stress)},
-    p.paper_length, p.paper_runs, machine=machine())
+    p.paper_length, p.paper_runs, machine=machine(),
+    neighbours=read_table(snakemake.input.neighbours))
 with open(snakemake.output[0], "w") as f:
     f.write(text)
 print(text)
