@@ -34,8 +34,9 @@ BENCH_CONFIG = dict(
         queues=["tree", "heap"],
         brute_force_collisions=300,
     ),
-    # Old code against new (bench_neighbours): elastic periodic states melted from the
-    # lattice and the paper's walled inelastic box; collisions per disk melted and timed.
+    # Old code against new (bench_neighbours): elastic periodic states run on from the
+    # lattice (`melt` collisions per disk; at area fraction 0.72 the lattice stays a
+    # crystal) and the paper's walled inelastic box; then `timed` collisions per disk.
     neighbours=dict(
         baseline="a78f850",
         n_values=[256, 4096, 65536, 1_000_000],

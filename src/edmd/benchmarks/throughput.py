@@ -225,8 +225,8 @@ def queue_comparison(n_values=(256, 65536, 1_000_000), area_fractions=(0.72,),
 
 
 
-# Old against new: the neighbour-search table. Elastic periodic states melted from the
-# lattice (and the paper's walled inelastic box), collisions per disk melted and timed.
+# Old against new: the neighbour-search table. Elastic periodic states run on from the
+# lattice (a crystal at 0.72) and the paper's walled inelastic box.
 OLD_NEW_N = (256, 4096, 65536, 1_000_000)
 OLD_NEW_AREA_FRACTIONS = (0.02, 0.05, 0.45, 0.72)
 OLD_NEW_MELT = {256: 50, 4096: 10, 65536: 3, 1_000_000: 1.5}
