@@ -109,5 +109,5 @@ sweeps:
                observables.traces.every]
     jobs: 4
     precision: {kurtosis_normalised: 0.1}
-    max_seeds: 80
+    max_seeds: 250
     equal_cooling: [1024, 4096]
