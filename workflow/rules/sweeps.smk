@@ -92,7 +92,7 @@ rule sweep_more:
 
 
 # A point of a sweep over N observed over the same energy decay as its point at the base's N
-# (sweeps.<name>.equal_cooling): its lengths from both points' measured eps.
+# (sweeps.<name>.equal_cooling): its lengths read off ln E of probe runs of both.
 rule sweep_cooling:
     input:
         unpack(dissipation_inputs),
@@ -109,6 +109,8 @@ rule sweep_cooling:
     conda:
         "../envs/edmd.yaml"
     resources:
+        # Minutes: runs of about 100x the point's own (N = 4096, tight: 158x its observation)
+        # at a pessimistic 3e6 collisions a minute (measured: 1.6e6 per CPU second).
         runtime=lambda wildcards: 10 + math.ceil(30 * sweep_cost(wildcards.scene) / 1e6),
         mem_mb=4000,
     params:
@@ -158,7 +160,6 @@ rule sweep_table:
         precision=lambda wildcards: config["sweeps"][wildcards.sweep].get(
             "precision", {}
         ),
-        cooling=lambda wildcards: COOLING.get(wildcards.sweep, {}),
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"
         ],
