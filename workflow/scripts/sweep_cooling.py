@@ -3,9 +3,9 @@ sweeps.<name>.equal_cooling), then analysed as every point is (edmd.pipeline.swe
 
 eps falls as the disks cluster, so the lengths are read off ln E itself
 (edmd.pipeline.precision): the reference's seeds, rerun with the energy only, give the mean
-ln E lost by the end of its transient and of its observation; probe runs of the point (its
-own seeds, the energy only, as long as the ratio of eps N suggests and doubled until they
-get there) give the collisions at which their mean has lost as much. Large systems cool far
+ln E lost by the end of its transient and of its observation; probe runs of the point (a few
+of its seeds, the energy only, as long as the ratio of eps N suggests and doubled until they
+get there) give the collisions at which the point has lost as much. Large systems cool far
 more slowly once they cluster (N = 4096 in the tight box: ln E falls by 18 only after about
 6000 collisions per disk, against 60 at N = 256), so these runs take the scene's seeds (the
 first round of a precision), not the seeds the precision added. cooling.csv states the
@@ -24,6 +24,11 @@ from edmd.pipeline.scenes import run_spec, scene_info
 from edmd.pipeline.sweep_runs import STAGES, analyse_point, mean_log_energy, simulate_seeds
 from script_common import as_list
 
+# The probes hold about this many disks in all. Once clustered, ln E varies from seed to seed
+# (at N = 4096 one probe seed left the ten seeds' mean drop at 8.5 against the reference's
+# 11.5; the table's log_drop shows it), but probing with all ten cooled them further, until
+# one seed stalled (a jammed cluster) after 3e7 events.
+PROBE_DISKS = 4096
 LONGEST = 256  # the probes stop at this many times the point's own run
 
 
@@ -54,10 +59,8 @@ def main(snakemake):
                                       source["eps"] * source["n_disks"])
         own = p.scene["transient"] + p.scene["collisions"]
         length = max(own, round(factor * own))
-        # The probes are the run's own seeds: once clustered, ln E varies a lot from seed to
-        # seed (one probe seed at N = 4096 left the ten seeds' mean drop 26% short); the
-        # table's log_drop shows how far the observed ensemble cooled.
-        probes = seeds_of(p.scene, p.scene["seeds"])
+        n_disks = p.scene["lx"] * p.scene["ly"]
+        probes = seeds_of(p.scene, min(-(-PROBE_DISKS // n_disks), int(source["seeds"])))
         while True:
             n, log_e = mean_log_energy(p.point, probes, length)
             end = collisions_to_drop(n, log_e, drop_end)
