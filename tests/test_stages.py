@@ -1,6 +1,7 @@
 """The stage functions (edmd.pipeline.stages) check that each input was made for the scene
 they analyse: a valid file of another scene is refused, naming it, never used."""
 
+import numpy as np
 import pytest
 
 from edmd import simulate
@@ -37,6 +38,12 @@ def test_the_stage_reads_the_runs_of_its_scene(runs):
     results = stages.dissipation({"runs": runs["paper"]}, params("paper", SCENE))
     assert results["row"][0]["scene"] == "paper" and results["row"][0]["eps"] > 0
     assert str(results["series"]["scene"]) == "paper"
+    # ln E lost over the transient and over the observation, means over the runs.
+    log_e, start = results["series"]["log_E"], SCENE["transient"] // int(results["series"]["stride"])
+    row = results["row"][0]
+    assert row["log_drop_transient"] == pytest.approx(np.mean(log_e[:, 0] - log_e[:, start]))
+    assert row["log_drop"] == pytest.approx(np.mean(log_e[:, start] - log_e[:, -1]))
+    assert row["log_drop"] > 0 and row["log_drop_transient"] > 0
 
 
 def test_a_run_file_of_another_scene_is_refused_naming_it(runs):

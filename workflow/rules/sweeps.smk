@@ -119,12 +119,6 @@ rule sweep_cooling:
         name=lambda wildcards: f"{wildcards.scene}_cool",
         scene=lambda wildcards: scene_config(wildcards.scene),
         point=lambda wildcards: sweep_point(wildcards.sweep, wildcards.scene),
-        reference_scene=lambda wildcards: scene_config(
-            COOLING[wildcards.sweep][wildcards.scene]
-        ),
-        reference_point=lambda wildcards: sweep_point(
-            wildcards.sweep, COOLING[wildcards.sweep][wildcards.scene]
-        ),
         lengths=lambda wildcards: SWEEP_PLAN.per_disk[wildcards.sweep],
         disks_per_cell=lambda wildcards: config["sweeps"][wildcards.sweep][
             "disks_per_cell"

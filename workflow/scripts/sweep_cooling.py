@@ -2,8 +2,8 @@
 sweeps.<name>.equal_cooling), then analysed as every point is (edmd.pipeline.sweep_runs).
 
 eps falls as the disks cluster, so the lengths are read off ln E itself
-(edmd.pipeline.precision): the reference's seeds, rerun with the energy only, give the mean
-ln E lost by the end of its transient and of its observation; probe runs of the point (a few
+(edmd.pipeline.precision): the reference's dissipation row gives the mean ln E it lost over
+its transient and over its observation; probe runs of the point (a few
 of its seeds, the energy only, as long as the ratio of eps N suggests and doubled until they
 get there) give the collisions at which the point has lost as much. Large systems cool far
 more slowly once they cluster (N = 4096 in the tight box: ln E falls by 18 only after about
@@ -46,14 +46,11 @@ def main(snakemake):
     for path in tables:  # later tables (more seeds) win
         rows_of.update(rows_by(read_table(path)))
     source, reference = rows_of[p.source], rows_of[p.reference]
-    ref = p.reference_scene
+    # How far the reference cooled, mean over its seeds (its dissipation row).
+    drop_transient = reference["log_drop_transient"]
+    drop_end = drop_transient + reference["log_drop"]
     with open(snakemake.log[0], "w") as log, redirect_stdout(log):
         t0 = time.perf_counter()
-        # How far the reference cools: its own seeds, energy only.
-        n, log_e = mean_log_energy(p.reference_point, seeds_of(ref, int(reference["seeds"])),
-                                   ref["transient"] + ref["collisions"])
-        drop_transient = -log_e[n == ref["transient"]][0]
-        drop_end = -log_e[-1]
         # How long the point takes to cool as far: probes from the ratio of eps N, doubled.
         factor = equal_cooling_factor(reference["eps"] * reference["n_disks"],
                                       source["eps"] * source["n_disks"])

@@ -78,8 +78,11 @@ def dissipation(inputs, params) -> dict:
         series["log_E_rot"] = np.array([run["energy/log_E_rot"] for run in runs])
     run_rows = table_rows.dissipation_run_rows(runs, d)
     row = table_rows.dissipation_row(info, d, run_rows)
-    # ln E lost over the observation, mean over runs (how far a run cooled while observed).
-    row["log_drop"] = float(np.mean(log_E[:, info["transient"] // stride] - log_E[:, -1]))
+    # ln E lost over the transient and over the observation, means over runs (how far a run
+    # had cooled when observed, and while observed).
+    start = info["transient"] // stride
+    row["log_drop_transient"] = float(np.mean(log_E[:, 0] - log_E[:, start]))
+    row["log_drop"] = float(np.mean(log_E[:, start] - log_E[:, -1]))
     return dict(series=series, runs=run_rows, row=[row])
 
 
