@@ -336,26 +336,33 @@ def periodic_brute_force(positions, velocities, width, height, e, n_collisions):
     return np.array(pairs), x, v
 
 
+def assert_brute_force_agrees(spec, pairs, sim):
+    """The engine's colliding pairs equal the brute-force engine's (walls or periodic) from
+    the same start, final positions and velocities within 1e-9."""
+    pos0, vel0, w, h = geometry.initial_state(spec)
+    e = spec.tangential_restitution
+    if spec.boundary == "walls":
+        ref_pairs, x, v = brute_force(pos0, vel0, w, h, e, 1.0, spec.collisions)
+        ref_pairs = np.sort(ref_pairs, axis=1)
+    else:
+        ref_pairs, x, v = periodic_brute_force(pos0, vel0, w, h, e, spec.collisions)
+    np.testing.assert_array_equal(pairs, ref_pairs)
+    gap = sim.positions_now() - x
+    if spec.boundary == "periodic":
+        gap -= np.array([w, h]) * np.round(gap / [w, h])
+    np.testing.assert_allclose(gap, 0.0, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(sim.physical_velocities(), v, rtol=0, atol=1e-9)
+
+
 @pytest.mark.parametrize("boundary", ["walls", "periodic"])
 def test_dilute_gas_matches_brute_force(boundary):
     """A dilute gas in the engine's large cells against the brute-force engines: the same
     pairs, final positions and velocities within 1e-9."""
     spec = RunSpec(geometry="random", n_disks=128, area_fraction=0.03, boundary=boundary,
                    tangential_restitution=0.5, collisions=100, record_pairs=True, seed=4)
-    pos0, vel0, w, h = geometry.initial_state(spec)
     pairs, times, sim = collision_sequence(spec)
     assert sim.cell_grid[2] > 5
-    if boundary == "walls":
-        ref_pairs, x, v = brute_force(pos0, vel0, w, h, 0.5, 1.0, spec.collisions)
-        ref_pairs = np.sort(ref_pairs, axis=1)
-    else:
-        ref_pairs, x, v = periodic_brute_force(pos0, vel0, w, h, 0.5, spec.collisions)
-    np.testing.assert_array_equal(pairs, ref_pairs)
-    gap = sim.positions_now() - x
-    if boundary == "periodic":
-        gap -= np.array([w, h]) * np.round(gap / [w, h])
-    np.testing.assert_allclose(gap, 0.0, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(sim.physical_velocities(), v, rtol=0, atol=1e-9)
+    assert_brute_force_agrees(spec, pairs, sim)
 
 
 def test_a_dense_cluster_fits_into_large_cells():
@@ -399,20 +406,9 @@ def test_every_neighbour_search_matches_brute_force(search, shell, boundary, eta
     else:
         spec = RunSpec(geometry="random", n_disks=128, area_fraction=eta, boundary=boundary,
                        tangential_restitution=0.5, collisions=100, record_pairs=True, seed=4)
-    pos0, vel0, w, h = geometry.initial_state(spec)
     pairs, times, sim = collision_sequence(spec, search=search, shell=shell)
     assert sim.neighbour_search == search or (search == "strip" and eta > 0.5)
-    if boundary == "walls":
-        ref_pairs, x, v = brute_force(pos0, vel0, w, h, 0.5, 1.0, spec.collisions)
-        ref_pairs = np.sort(ref_pairs, axis=1)
-    else:
-        ref_pairs, x, v = periodic_brute_force(pos0, vel0, w, h, 0.5, spec.collisions)
-    np.testing.assert_array_equal(pairs, ref_pairs)
-    gap = sim.positions_now() - x
-    if boundary == "periodic":
-        gap -= np.array([w, h]) * np.round(gap / [w, h])
-    np.testing.assert_allclose(gap, 0.0, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(sim.physical_velocities(), v, rtol=0, atol=1e-9)
+    assert_brute_force_agrees(spec, pairs, sim)
     if search == "lists":  # no cell crossings; lists rebuilt (the thin shell at least)
         assert sim.counters()["cell_crossings"] == 0
         assert sim.counters()["list_rebuilds"] > 0 or shell > 0.5
