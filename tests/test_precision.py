@@ -58,9 +58,10 @@ def test_ensemble_size_caps_and_keeps_the_first_round():
 def test_equal_cooling_lengths_on_a_synthetic_eps():
     """A reference of 256 disks with eps N = 0.28 loses 5.6 of ln E over its transient (20
     collisions per disk) and 16.8 by its end (60). A system of 16384 disks whose eps N
-    starts at 0.036 and falls as it ages (eps N = 0.036 / (1 + n / 10^6)) cools as far only
+    starts at 0.036 and falls as it ages (eps N = 0.036 / (1 + n / 1.6e7), n its collisions)
+    cools as far only
     after the collisions the closed form gives, not the eps ratio's 7.8x."""
-    ref_n, n_disks = 256, 16384
+    n_disks = 16384
     n = np.arange(0, 2_000_000_000, 16384)
     eps0, age = 0.036 / n_disks, 1e6 * 16  # ln E = -eps0 age ln(1 + n / age)
     log_e = -eps0 * age * np.log1p(n / age)

@@ -232,11 +232,11 @@ def size_conclusion(pts, sigmas: float, measure: str = SIZE_MEASURE[0],
 
 def _size_conclusion_lines(sweep, pts, sigmas):
     lines = [f"## {sweep}: how {SIZE_MEASURE[1]} depends on N", "",
-             f"Mean ± standard error over seeds; ln E drop: ln E lost over the observation, "
-             f"mean over seeds. Equal cooling: each N observed from where its mean ln E "
-             f"has fallen as far as the base scene's N had by the end of its transient, to "
-             f"where it has fallen as far as that had by its end (observation x: its "
-             f"observation over the one at equal collisions per disk).", ""]
+             "Mean ± standard error over seeds; ln E drop: ln E lost over the observation, "
+             "mean over seeds. Equal cooling: each N observed from where its mean ln E "
+             "has fallen as far as the base scene's N had by the end of its transient, to "
+             "where it has fallen as far as that had by its end (observation x: its "
+             "observation over the one at equal collisions per disk).", ""]
     for geometry, c in size_conclusion(pts, sigmas).items():
         lines += [f"{geometry} reading:", "",
                   "| N | equal collisions per disk | ln E drop | equal cooling | ln E drop "
