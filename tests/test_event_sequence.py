@@ -33,6 +33,13 @@ CASES = {
                           segment_collisions=2000), "dda9fdb1893b"),
     "pipelined": (RunSpec(geometry="tight", lx=LARGE_SIDE, ly=LARGE_SIDE, phi=1.1,
                           collisions=20000, record_pairs=True), "8d2540874b1c"),
+    # A dilute elastic gas on the pipelined path: the strip scheme's crossings and their
+    # prefetches (pinned with the code before the strip's cells and candidates were
+    # prefetched).
+    "pipelined_strip": (RunSpec(geometry="random", n_disks=LARGE_SIDE ** 2,
+                                area_fraction=0.05, boundary="periodic",
+                                tangential_restitution=1.0, normal_restitution=1.0,
+                                collisions=20000, record_pairs=True), "b0ab2f31e859"),
 }
 
 

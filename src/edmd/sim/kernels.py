@@ -1351,11 +1351,23 @@ def prefetch_queue_path(q, leaf_base, w):
         node >>= 1
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def prefetch_neighbours(d, cells, w, ncx, ncy):
-    """The records of the disks in the 3x3 block of cells around disk w's."""
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def searched_cell(d, w, strip):
+    """The cell around which disk w's next event searches; with the strip scheme, after a
+    cell crossing the one it crosses into (unwrapped: the prefetches clamp at the box's
+    edges)."""
     cx = np.int64(d[w].cx)
     cy = np.int64(d[w].cy)
+    if strip and d[w].kind == CELL:
+        side = d[w].partner
+        cx += 1 if side == RIGHT else (-1 if side == LEFT else 0)
+        cy += 1 if side == TOP else (-1 if side == BOTTOM else 0)
+    return cx, cy
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def prefetch_neighbours(d, cells, cx, cy, ncx, ncy):
+    """The records of the disks in the 3x3 block of cells around (cx, cy)."""
     for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
         for kx in range(max(cx - 1, 0), min(cx + 2, ncx)):
             row = ky * ncx + kx
@@ -1364,27 +1376,32 @@ def prefetch_neighbours(d, cells, w, ncx, ncy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def prefetch_second_wave(d, q, cells, w, leaf_base, ncx, ncy):
+def prefetch_second_wave(d, q, cells, cand, w, leaf_base, ncx, ncy):
     """The misses disk w's event will take once its record is known (prefetched an event
-    earlier): its cells, its partner, its queue path."""
-    prefetch_block(cells, d[w].cx, d[w].cy, ncx, ncy)
+    earlier): its cells, its partner, its queue path (and its strip candidate)."""
+    strip = cand.shape[0] > 0
+    cx, cy = searched_cell(d, w, strip)
+    prefetch_block(cells, cx, cy, ncx, ncy)
+    if strip:
+        prefetch(cand, w)
     if d[w].kind == COLLISION:
         prefetch(d, d[w].partner)
     prefetch_queue_path(q, leaf_base, w)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
-def prefetch_third_wave(d, cells, w, ncx, ncy):
+def prefetch_third_wave(d, cells, w, strip, ncx, ncy):
     """Disk w's neighbours and its partner's cells (after the second wave has arrived).
     With the first two waves: N = 10^6 0.63 -> 0.91 M collisions per CPU second."""
-    prefetch_neighbours(d, cells, w, ncx, ncy)
+    cx, cy = searched_cell(d, w, strip)
+    prefetch_neighbours(d, cells, cx, cy, ncx, ncy)
     if d[w].kind == COLLISION:
         j = d[w].partner
         prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def prefetch_popped(d, etime, q, cells, leaf_base, i, ahead, ncx, ncy):
+def prefetch_popped(d, etime, q, cells, cand, leaf_base, i, ahead, ncx, ncy):
     """At the top of disk i's event: start all its misses at once (its record and event
     time, its cells, its own and its partner's queue paths; N = 10^6 +7%), and, with the
     tree (`ahead`), the pipeline of the likely next two events: the record of the one after
@@ -1398,8 +1415,12 @@ def prefetch_popped(d, etime, q, cells, leaf_base, i, ahead, ncx, ncy):
     if ahead:
         w, w2 = likely_next_two(q, leaf_base, i)
         prefetch(d, w2)
-        prefetch_second_wave(d, q, cells, w, leaf_base, ncx, ncy)  # w's record is here
-    prefetch_block(cells, d[i].cx, d[i].cy, ncx, ncy)  # every event predicts i
+        prefetch_second_wave(d, q, cells, cand, w, leaf_base, ncx, ncy)  # w's record is here
+    strip = cand.shape[0] > 0
+    cx, cy = searched_cell(d, i, strip)
+    prefetch_block(cells, cx, cy, ncx, ncy)  # every event predicts i
+    if strip:
+        prefetch(cand, i)
     if d[i].kind == COLLISION:
         j = d[i].partner
         prefetch(etime, j)
@@ -1412,7 +1433,7 @@ def prefetch_partner(d, cells, j, ncx, ncy):
     """Before the first prediction of a collision: the cells and neighbours the partner's
     prediction will read (N = 10^6 +5%)."""
     prefetch_block(cells, d[j].cx, d[j].cy, ncx, ncy)
-    prefetch_neighbours(d, cells, j, ncx, ncy)
+    prefetch_neighbours(d, cells, np.int64(d[j].cx), np.int64(d[j].cy), ncx, ncy)
 
 
 # --------------------------------------------------------------------- the event loop
@@ -1453,7 +1474,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
         if t_event == np.inf:
             return stop(NO_EVENTS, t, det, clock)
         if far:
-            w = prefetch_popped(d, etime, q, cells, leaf_base, i, ahead, geo.ncx, geo.ncy)
+            w = prefetch_popped(d, etime, q, cells, cand, leaf_base, i, ahead, geo.ncx, geo.ncy)
         kind = d[i].kind
         j = d[i].partner  # the partner disk (COLLISION), the side (WALL, CELL)
         if kind == COLLISION and d[j].count != d[i].pcount:
@@ -1463,7 +1484,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             advance(d, i, t_event)
             predict_any(i, t_event, d, etime, cells, near, geo, cand, lists, centre)
             if ahead:
-                prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
+                prefetch_third_wave(d, cells, w, cand.shape[0] > 0, geo.ncx, geo.ncy)
             queue_update(q, qslot, leaf_base, design, etime, i)
             continue
         det = watch_stall(det, t_event, span_now)
@@ -1501,7 +1522,7 @@ def run_segment(n_stop, state, space, queue, ledger, record):
         else:
             predict_any(i, t, d, etime, cells, near, geo, cand, lists, centre)
         if ahead:
-            prefetch_third_wave(d, cells, w, geo.ncx, geo.ncy)
+            prefetch_third_wave(d, cells, w, cand.shape[0] > 0, geo.ncx, geo.ncy)
         if kind == COLLISION:
             predict_any(j, t, d, etime, cells, near, geo, cand, lists, centre)
             queue_update_pair(q, qslot, leaf_base, design, etime, i, j)
