@@ -86,3 +86,34 @@ def test_heap_and_tree_pop_the_same_events():
     # The default engine path (simulate) uses the tree.
     assert simulate(RunSpec(geometry="tight", phi=1.1, collisions=10)).counters[
         "disk_collisions"] == 10
+
+
+def test_hexatic_order_tells_a_crystal_from_a_fluid():
+    """|psi_6| is 1 on a perfect triangular lattice (periodic, and away from the walls of
+    the tight box) and of order N^(-1/2) for disks placed at random."""
+    from edmd.benchmarks.ab_worker import hexatic_order, state_spec
+
+    spec = state_spec(256, 0.72, False, 10)
+    pos, _, w, h = geometry.initial_state(spec)
+    assert hexatic_order(pos, w, h, periodic=True) == pytest.approx(1.0, abs=1e-9)
+    rng = np.random.default_rng(3)
+    fluid = rng.uniform(0.0, 1.0, (4096, 2)) * [w * 4, h * 4]
+    assert hexatic_order(fluid, w * 4, h * 4, periodic=True) < 5 / math.sqrt(4096)
+
+
+def test_old_new_comparison_of_one_code_with_itself():
+    """Both workers run the same code: same final positions, rates for both, the state's
+    |psi_6| and a Markdown row per state."""
+    import os
+
+    import edmd
+
+    src = os.path.dirname(os.path.dirname(os.path.abspath(edmd.__file__)))
+    rows = bench.old_new_comparison(src, src, n_values=(256,), area_fractions=(0.72,),
+                                    rounds=1, melt={256: 5}, timed={256: 5}, walled=False,
+                                    log=lambda line: None)
+    (row,) = rows
+    assert row["same_final_positions"] and row["new_neighbour_search"] == "lists"
+    assert row["old_best"] > 0 and row["new_best"] > 0
+    assert 0.5 < row["psi6"] <= 1.0  # 10 collisions per disk leave the lattice a crystal
+    assert "| 256 | 0.72 | periodic, elastic | lists" in bench.old_new_markdown(rows)

@@ -35,5 +35,7 @@ rows = [dict(baseline=p.baseline, **plain(r)) for r in rows]
 write_csv(snakemake.output.table, rows)
 with open(snakemake.output.markdown, "w") as f:
     f.write(f"Old: `src/` of {p.baseline}; new: this checkout. M collisions per CPU second, "
-            f"best and median of {p.rounds} alternating rounds.\n\n")
+            f"best and median of {p.rounds} alternating rounds. Event mix per collision. "
+            "|psi6|: hexatic order of the state the new code's last run left (1 in a "
+            "perfect triangular crystal, of order N^-1/2 in a fluid).\n\n")
     f.write(bench.old_new_markdown(rows))

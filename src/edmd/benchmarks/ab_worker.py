@@ -7,7 +7,9 @@ JSON request on stdin with one JSON row on stdout:
 {"n", "area_fraction", "walled"} plus "melt" and "timed" collisions per disk. The state:
 the periodic tight lattice of sqrt(N) x sqrt(N) disks at that area fraction, elastic (e = r
 = 1), melted for `melt` collisions per disk; or, with "walled", the paper's box (walls,
-phi = 1.1, e = 0.5). Only the timed stretch is timed (CPU time of this thread).
+phi = 1.1, e = 0.5). Only the timed stretch is timed (CPU time of this thread). With
+"order", the row also gives |psi_6| of the final state (`hexatic_order`), which tells a
+melted state from a crystal.
 """
 
 import hashlib
@@ -41,6 +43,22 @@ def state_spec(n: int, area_fraction: float, walled: bool, collisions: int):
                    collisions=collisions, log_energy_stride=0, seed=1).validate()
 
 
+def hexatic_order(pos, width: float, height: float, periodic: bool) -> float:
+    """|psi_6| = |<exp(6 i theta_jk)>| over every disk's six nearest neighbours: about 1 in
+    a perfect triangular crystal, 0.6-0.9 in a thermalised one, of order N^(-1/2) in a
+    fluid."""
+    from scipy.spatial import cKDTree
+
+    box = np.array([width, height])
+    p = np.mod(pos, box) if periodic else np.asarray(pos)
+    p = np.where(p >= box, 0.0, p)  # np.mod can round up to the box length
+    _, nb = cKDTree(p, boxsize=box if periodic else None).query(p, k=7)
+    bond = p[nb[:, 1:]] - p[:, None, :]
+    if periodic:
+        bond -= box * np.round(bond / box)
+    return float(abs(np.exp(6j * np.arctan2(bond[..., 1], bond[..., 0])).mean()))
+
+
 def measure(request: dict) -> dict:
     n = request["n"]
     melt = int(round(request["melt"] * n))
@@ -57,7 +75,10 @@ def measure(request: dict) -> dict:
     after = sim.counters()
     d = {k: after[k] - before[k] for k in after}
     col = d["disk_collisions"]
-    digest = hashlib.sha1(np.ascontiguousarray(sim.positions_now()).tobytes()).hexdigest()
+    final = sim.positions_now()
+    digest = hashlib.sha1(np.ascontiguousarray(final).tobytes()).hexdigest()
+    order = (hexatic_order(final, width, height, spec.boundary == "periodic")
+             if request.get("order") else None)
     return {
         "collisions": col, "cpu_seconds": cpu,
         "collisions_per_cpu_second": col / cpu if cpu > 0 else math.nan,
@@ -69,6 +90,7 @@ def measure(request: dict) -> dict:
         "neighbour_search": getattr(sim, "neighbour_search", "block"),
         "cell_side": float(min(getattr(sim, "cell_grid", (0, 0, 2.0, 2.0))[2:])),
         "final_positions_sha1": digest[:12],
+        "psi6": order,
     }
 
 

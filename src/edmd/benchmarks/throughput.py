@@ -254,8 +254,10 @@ def old_new_comparison(old_src: str, new_src: str, n_values=OLD_NEW_N,
     """Throughput of two codes (their src/ folders) on the same states, one long-lived
     worker process per code (edmd/benchmarks/ab_worker.py): per state and round both codes
     run it, in an order that alternates, `rounds` rounds; each row gives the best and the
-    median rate of each code (this machine drifts 10-20% over minutes and may be shared)
-    and the event mix of the new code's last run (the old one's beside it)."""
+    median rate of each code (this machine drifts 10-20% over minutes and may be shared),
+    the event mix of the new code's last run (the old one's beside it) and the hexatic
+    order |psi_6| of the state that run left (ab_worker.hexatic_order: a fluid or a
+    crystal)."""
     import json
     import statistics
 
@@ -274,7 +276,8 @@ def old_new_comparison(old_src: str, new_src: str, n_values=OLD_NEW_N,
                                timed=_per_disk(timed, state["n"]))
                 for code in (("old", "new") if (r + k) % 2 == 0 else ("new", "old")):
                     proc = procs[code][0]
-                    proc.stdin.write(json.dumps(request) + "\n")
+                    order = code == "new" and r == rounds - 1
+                    proc.stdin.write(json.dumps(dict(request, order=order)) + "\n")
                     proc.stdin.flush()
                     row = json.loads(proc.stdout.readline())
                     runs.setdefault(k, {}).setdefault(code, []).append(row)
@@ -303,6 +306,7 @@ def old_new_comparison(old_src: str, new_src: str, n_values=OLD_NEW_N,
             row[f"new_{key}"] = new[-1][key]
         row["same_final_positions"] = (old[-1]["final_positions_sha1"]
                                        == new[-1]["final_positions_sha1"])
+        row["psi6"] = new[-1]["psi6"]
         rows.append(row)
     return rows
 
@@ -311,8 +315,8 @@ def old_new_markdown(rows) -> str:
     """The comparison as a Markdown table (M collisions per CPU second)."""
     out = ["| N | area fraction | state | search (cell side) | old best | old median | "
            "new best | new median | new/old best | new/old median | events per collision "
-           "old -> new | crossings | stale | list rebuilds | same positions |",
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+           "old -> new | crossings | stale | list rebuilds | \\|psi6\\| | same positions |",
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         out.append(
             f"| {r['N']} | {r['area_fraction']} | {r['state']} | {r['new_neighbour_search']} "
@@ -323,6 +327,6 @@ def old_new_markdown(rows) -> str:
             f"{r['old_cell_crossings_per_collision']:.2f} -> "
             f"{r['new_cell_crossings_per_collision']:.2f} | "
             f"{r['old_stale_per_collision']:.2f} -> {r['new_stale_per_collision']:.2f} | "
-            f"{r['new_list_rebuilds_per_collision']:.3f} | "
+            f"{r['new_list_rebuilds_per_collision']:.3f} | {r['psi6']:.2f} | "
             f"{'yes' if r['same_final_positions'] else 'no'} |")
     return "\n".join(out) + "\n"
