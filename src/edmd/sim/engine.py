@@ -14,7 +14,7 @@ import numpy as np
 
 from edmd.sim import kernels as K
 from edmd.sim.geometry import (MIN_CELL_SIDE, area_fraction, cell_grid, engine_cell_side,
-                                list_shell, neighbour_search)
+                                LIST_SHELL, neighbour_search)
 from edmd.sim.spec import RunSpec, SpecError
 
 
@@ -57,7 +57,7 @@ class Simulation:
             raise ValueError(f"search = {search!r}: must be block, strip or lists")
         self.shell = 0.0
         if search == "lists":
-            self.shell = float(list_shell(eta) if shell is None else shell)
+            self.shell = float(LIST_SHELL if shell is None else shell)
             if cell_side is None:
                 cell_side = 2.0 * (1.0 + 2.0 * K.LIST_MARGIN) + 2.0 * self.shell
         if cell_side is None:

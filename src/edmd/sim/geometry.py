@@ -87,6 +87,9 @@ def engine_cell_side(n: int, area_fraction: float, elastic: bool = False) -> flo
 # (kernels.PREFETCH_FROM_N, which the list scheme does not have).
 LISTS_FROM = 0.6
 LISTS_BELOW_N = 32768
+# The shell radius: how far a disk moves before its list is rebuilt. 0.8 ran fastest of
+# 0.3-0.95 at area fractions 0.6-0.72, N = 256 and 4096 (fewer rebuilds against more
+# neighbours); the list radius is then 2a + 1.6.
 LIST_SHELL = 0.8
 
 
@@ -107,13 +110,6 @@ def neighbour_search(n: int, area_fraction: float, elastic: bool = False) -> str
     if elastic and area_fraction >= LISTS_FROM and n < LISTS_BELOW_N:
         return "lists"
     return "strip" if 0.0 < area_fraction < DILUTE_BELOW else "block"
-
-
-def list_shell(area_fraction: float) -> float:
-    """Shell radius of the list scheme: how far a disk moves before its list is rebuilt.
-    At area fraction 0.6-0.72 (N = 256, 4096) 0.8 ran fastest of 0.3-0.95 (fewer
-    rebuilds against more neighbours); the list radius is then 2a + 1.6."""
-    return LIST_SHELL
 
 
 def lattice_positions(lx: int, ly: int, phi: float, geometry: str, height: float) -> np.ndarray:

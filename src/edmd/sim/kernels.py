@@ -424,6 +424,20 @@ def exit_time(p, v, c, nc, size, cell_size, periodic, low_side, high_side):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def cell_exit(i, d, geo):
+    """(time, kind, side) of disk i leaving its cell, or of its wall hit in an outermost
+    cell of a walled box. A disk slightly outside its cell by round-off gets dt = 0 and
+    crosses at once. Ties go to x."""
+    best, kind, side = exit_time(d[i].x, d[i].vx, np.int64(d[i].cx), geo.ncx, geo.width,
+                                 geo.cw, geo.periodic, LEFT, RIGHT)
+    dt, k, s = exit_time(d[i].y, d[i].vy, np.int64(d[i].cy), geo.ncy, geo.height, geo.ch,
+                         geo.periodic, BOTTOM, TOP)
+    if dt < best:
+        best, kind, side = dt, k, s
+    return best, kind, side
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def geometry_of(space):
     box, grid = space.box, space.grid
     return Geometry(box[0], box[1], box[2], box[3], grid[0], grid[1], grid[2], box[B_SHELL])
@@ -443,7 +457,7 @@ def predict(i, t, d, etime, cells, near, geo, cand):
     """Find disk i's earliest event after time t (disk i must be at time t). With the strip
     scheme (`cand` of length N) the earliest collision is also kept in cand[i], exits
     apart, for predict_crossed. With neighbour lists (`lists` of length N): predict_listed."""
-    width, height, cw, ch = geo.width, geo.height, geo.cw, geo.ch
+    width, height = geo.width, geo.height
     ncx, ncy, periodic = geo.ncx, geo.ncy, geo.periodic
     x = d[i].x
     y = d[i].y
@@ -451,13 +465,7 @@ def predict(i, t, d, etime, cells, near, geo, cand):
     vy = d[i].vy
     cx = np.int64(d[i].cx)
     cy = np.int64(d[i].cy)
-
-    # Leaving the cell, or a wall in the outermost cells. A disk slightly outside its cell
-    # by round-off gets dt = 0 and crosses at once. Ties go to x.
-    best, kind, partner = exit_time(x, vx, cx, ncx, width, cw, periodic, LEFT, RIGHT)
-    dt, k, side = exit_time(y, vy, cy, ncy, height, ch, periodic, BOTTOM, TOP)
-    if dt < best:
-        best, kind, partner = dt, k, side
+    best, kind, partner = cell_exit(i, d, geo)
 
     # Collisions with disks in the 3x3 block of cells (cells are at least one diameter).
     # Strip scheme: searched from inf, then compared with the exits (the same winner and
@@ -498,7 +506,7 @@ def predict_crossed(i, t, d, etime, cells, geo, cand, side):
     into one of those cells since searched i's cell itself: a cell it enters is next to it.
     So only the strip is searched, and the event is the earlier of the strip's, cand[i]'s
     and the new cell's exits."""
-    width, height, cw, ch = geo.width, geo.height, geo.cw, geo.ch
+    width, height = geo.width, geo.height
     ncx, ncy, periodic = geo.ncx, geo.ncy, geo.periodic
     x = d[i].x
     y = d[i].y
@@ -506,10 +514,7 @@ def predict_crossed(i, t, d, etime, cells, geo, cand, side):
     vy = d[i].vy
     cx = np.int64(d[i].cx)
     cy = np.int64(d[i].cy)
-    best, kind, partner = exit_time(x, vx, cx, ncx, width, cw, periodic, LEFT, RIGHT)
-    dt, k, sd = exit_time(y, vy, cy, ncy, height, ch, periodic, BOTTOM, TOP)
-    if dt < best:
-        best, kind, partner = dt, k, sd
+    best, kind, partner = cell_exit(i, d, geo)
 
     kx0, kx1, ky0, ky1 = cx - 1, cx + 1, cy - 1, cy + 1
     if side == RIGHT:
@@ -896,6 +901,19 @@ def list_remove(lists, j, i):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def neighbour_cell(k, nc, periodic):
+    """Cell index k (one beyond the grid at most) along one axis: its index in the grid,
+    the image (-1, 0, 1 box lengths) that puts it beside, and whether it exists (beyond a
+    wall it does not)."""
+    if periodic != 0:
+        if k < 0:
+            return k + nc, -1, True
+        if k >= nc:
+            return k - nc, 1, True
+    return k, 0, (k >= 0) & (k < nc)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def list_gather(i, d, cells, lists, centre, geo, only_above):
     """Add to i's list, and i to theirs, the disks whose centres are within the list
     radius of c_i (only those above i if `only_above`: the first build, pair by pair).
@@ -907,28 +925,12 @@ def list_gather(i, d, cells, lists, centre, geo, only_above):
     reach2 = reach * reach
     cap = lists.shape[1] - 1
     for ddy in range(-1, 2):
-        ky = cy + ddy
-        sy = 0
-        if geo.periodic != 0:
-            if ky < 0:
-                ky += ncy
-                sy = -1
-            elif ky >= ncy:
-                ky -= ncy
-                sy = 1
-        elif ky < 0 or ky >= ncy:
+        ky, sy, inside = neighbour_cell(cy + ddy, ncy, geo.periodic)
+        if not inside:
             continue
         for ddx in range(-1, 2):
-            kx = cx + ddx
-            sx = 0
-            if geo.periodic != 0:
-                if kx < 0:
-                    kx += ncx
-                    sx = -1
-                elif kx >= ncx:
-                    kx -= ncx
-                    sx = 1
-            elif kx < 0 or kx >= ncx:
+            kx, sx, inside = neighbour_cell(cx + ddx, ncx, geo.periodic)
+            if not inside:
                 continue
             row = ky * ncx + kx
             for s in range(1, cells[row, 0] + 1):
