@@ -268,6 +268,13 @@ def test_cell_side_follows_the_area_fraction():
     pos, vel, w, h = geometry.initial_state(spec)
     sim = Simulation(spec, pos, vel, w, h)
     assert sim.cell_grid == geometry.cell_grid(w, h) and sim.cell_grid[:2] == (18, 15)
+    from edmd.sim import kernels as K
+
+    # An elastic gas: cells of side phi_A^(-2/3) (strip scheme), 1.3 times that from the
+    # size at which the event loop prefetches.
+    small, large = (geometry.engine_cell_side(n, 0.05, elastic=True)
+                    for n in (K.PREFETCH_FROM_N - 1, K.PREFETCH_FROM_N))
+    assert small == pytest.approx(0.05 ** (-2 / 3)) and large == pytest.approx(1.3 * small)
     dilute = RunSpec(geometry="random", n_disks=4, area_fraction=0.001, boundary="periodic")
     assert geometry.cell_grid(*geometry.box_size(dilute), 1e6)[:2] == (3, 3)
 

@@ -35,7 +35,7 @@ CASES = {
                           collisions=20000, record_pairs=True), "8d2540874b1c"),
     # A dilute elastic gas on the pipelined path: the strip scheme's crossings and their
     # prefetches (pinned with the code before the strip's cells and candidates were
-    # prefetched).
+    # prefetched, in the cells it had then: CELL_SIDE).
     "pipelined_strip": (RunSpec(geometry="random", n_disks=LARGE_SIDE ** 2,
                                 area_fraction=0.05, boundary="periodic",
                                 tangential_restitution=1.0, normal_restitution=1.0,
@@ -43,9 +43,13 @@ CASES = {
 }
 
 
-def final_state_sha1(spec, queue):
+# Cells as when the hash was pinned (the default side has changed since).
+CELL_SIDE = {"pipelined_strip": 0.05 ** (-2.0 / 3.0)}
+
+
+def final_state_sha1(spec, queue, cell_side=None):
     pos, vel, w, h = geometry.initial_state(spec)
-    sim = Simulation(spec, pos, vel, w, h, queue=queue)
+    sim = Simulation(spec, pos, vel, w, h, queue=queue, cell_side=cell_side)
     sim.start()
     sim.run_to(spec.collisions)
     digest = hashlib.sha1()
@@ -63,4 +67,4 @@ def final_state_sha1(spec, queue):
 @pytest.mark.parametrize("case", CASES)
 def test_event_sequence_is_pinned(case, queue):
     spec, pinned = CASES[case]
-    assert final_state_sha1(spec, queue) == pinned
+    assert final_state_sha1(spec, queue, CELL_SIDE.get(case)) == pinned

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 
+from edmd.sim.kernels import PREFETCH_FROM_N
 from edmd.sim.spec import RunSpec, SpecError
 
 SQRT3 = math.sqrt(3.0)
@@ -65,20 +66,27 @@ CELL_SIDE_FACTOR = 0.5
 # (docs/performance.md, "Cell crossings that search a strip"). Only below area fraction
 # DILUTE_BELOW, so every denser state keeps its grid.
 ELASTIC_CELL_SIDE_FACTOR = 1.0
+# From the size at which the event loop prefetches (kernels.PREFETCH_FROM_N) an event costs
+# its memory traffic more than its pair tests, and fewer, larger cells won: N = 65536 at
+# 0.05 +13%, N = 10^6 +2% at factor 1.3 (docs/performance.md, "The strip's misses").
+ELASTIC_CELL_SIDE_FACTOR_FAR = 1.3
 DILUTE_BELOW = 0.125
 
 
 def engine_cell_side(n: int, area_fraction: float, elastic: bool = False) -> float:
-    """The engine's cell side for N disks at an area fraction. N does not enter: a
-    homogeneous gas ran fastest at the same side at N = 256 and 4096 (what a large box
-    changes is whether a dissipative gas clusters, which depends on e and on the run's age
-    too; an `elastic` one never does). Larger cells mean fewer cell crossings per collision
-    but more candidate pairs per prediction; trajectories do not depend on the choice
-    beyond round-off."""
+    """The engine's cell side for N disks at an area fraction. A homogeneous gas ran
+    fastest at the same side at N = 256 and 4096 (what a large box changes is whether a
+    dissipative gas clusters, which depends on e and on the run's age too; an `elastic`
+    one never does); N enters only for an elastic gas large enough for the event loop's
+    prefetching, where larger cells won. Larger cells mean fewer cell crossings per
+    collision but more candidate pairs per prediction; trajectories do not depend on the
+    choice beyond round-off."""
     if area_fraction <= 0.0:
         return MIN_CELL_SIDE
     if elastic and area_fraction < DILUTE_BELOW:
-        return max(MIN_CELL_SIDE, ELASTIC_CELL_SIDE_FACTOR * area_fraction ** (-2.0 / 3.0))
+        factor = (ELASTIC_CELL_SIDE_FACTOR_FAR if n >= PREFETCH_FROM_N
+                  else ELASTIC_CELL_SIDE_FACTOR)
+        return max(MIN_CELL_SIDE, factor * area_fraction ** (-2.0 / 3.0))
     return max(MIN_CELL_SIDE, CELL_SIDE_FACTOR * area_fraction ** (-2.0 / 3.0))
 
 
