@@ -272,6 +272,7 @@ def test_cell_side_follows_the_area_fraction():
 
     # An elastic gas: cells of side phi_A^(-2/3) (strip scheme), 1.3 times that from the
     # size at which the event loop prefetches.
+    assert geometry.PIPELINED_FROM_N == K.PREFETCH_FROM_N
     small, large = (geometry.engine_cell_side(n, 0.05, elastic=True)
                     for n in (K.PREFETCH_FROM_N - 1, K.PREFETCH_FROM_N))
     assert small == pytest.approx(0.05 ** (-2 / 3)) and large == pytest.approx(1.3 * small)

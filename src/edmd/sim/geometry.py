@@ -11,7 +11,6 @@ import math
 
 import numpy as np
 
-from edmd.sim.kernels import PREFETCH_FROM_N
 from edmd.sim.spec import RunSpec, SpecError
 
 SQRT3 = math.sqrt(3.0)
@@ -66,7 +65,10 @@ CELL_SIDE_FACTOR = 0.5
 # (docs/performance.md, "Cell crossings that search a strip"). Only below area fraction
 # DILUTE_BELOW, so every denser state keeps its grid.
 ELASTIC_CELL_SIDE_FACTOR = 1.0
-# From the size at which the event loop prefetches (kernels.PREFETCH_FROM_N) an event costs
+# The size from which the event loop prefetches: kernels.PREFETCH_FROM_N (kept equal by a
+# test; not imported, so that what uses this module does not depend on the kernels).
+PIPELINED_FROM_N = 32768
+# From the size at which the event loop prefetches an event costs
 # its memory traffic more than its pair tests, and fewer, larger cells won: N = 65536 at
 # 0.05 +13%, N = 10^6 +2% at factor 1.3 (docs/performance.md, "The strip's misses").
 ELASTIC_CELL_SIDE_FACTOR_FAR = 1.3
@@ -84,7 +86,7 @@ def engine_cell_side(n: int, area_fraction: float, elastic: bool = False) -> flo
     if area_fraction <= 0.0:
         return MIN_CELL_SIDE
     if elastic and area_fraction < DILUTE_BELOW:
-        factor = (ELASTIC_CELL_SIDE_FACTOR_FAR if n >= PREFETCH_FROM_N
+        factor = (ELASTIC_CELL_SIDE_FACTOR_FAR if n >= PIPELINED_FROM_N
                   else ELASTIC_CELL_SIDE_FACTOR)
         return max(MIN_CELL_SIDE, factor * area_fraction ** (-2.0 / 3.0))
     return max(MIN_CELL_SIDE, CELL_SIDE_FACTOR * area_fraction ** (-2.0 / 3.0))
@@ -94,7 +96,7 @@ def engine_cell_side(n: int, area_fraction: float, elastic: bool = False) -> flo
 # leaves its shell) below the size from which the cell scheme's prefetching wins
 # (kernels.PREFETCH_FROM_N, which the list scheme does not have).
 LISTS_FROM = 0.6
-LISTS_BELOW_N = 32768
+LISTS_BELOW_N = PIPELINED_FROM_N
 # The shell radius: how far a disk moves before its list is rebuilt. 0.8 ran fastest of
 # 0.3-0.95 at area fractions 0.6-0.72, N = 256 and 4096 (fewer rebuilds against more
 # neighbours); the list radius is then 2a + 1.6.
