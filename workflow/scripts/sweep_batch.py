@@ -25,11 +25,11 @@ from edmd import simulate  # noqa: E402
 from edmd.pipeline.files import write_csv  # noqa: E402
 from edmd.pipeline.precision import ensemble_size  # noqa: E402
 from edmd.pipeline.sweep_runs import (  # noqa: E402
-    STAGES,
     analyse_point,
     errors_of,
     own_measures,
     simulate_seeds,
+    write_job_tables,
 )
 from edmd.sim.spec import RunSpec  # noqa: E402
 
@@ -38,8 +38,7 @@ def main(snakemake):
     p = snakemake.params
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)
-    tables = {name: [] for name in STAGES}
-    clustering, timing, sizes = [], [], []
+    analysed, timing, sizes = [], [], []
     with open(snakemake.log[0], "w") as log, redirect_stdout(log):
         # Compile (or load) the kernels once, on a tiny run: counted as overhead.
         simulate(RunSpec.from_dict(dict(lx=4, ly=4, collisions=200)))
@@ -52,10 +51,7 @@ def main(snakemake):
                                                    os.path.join(scratch, scene))
                 t1 = time.perf_counter()
                 rows, cluster = analyse_point(point, files, scratch, p.disks_per_cell)
-                for stage, row in rows.items():
-                    tables[stage].append(row)
-                if cluster:
-                    clustering.append(cluster)
+                analysed.append((rows, cluster))
                 first = len(point["seeds"])
                 size = dict(seeds=first, needed=first, limiting=None)
                 if p.precision:
@@ -75,17 +71,13 @@ def main(snakemake):
             print(f"{scene}: {collisions} collisions in {t1 - t0:.2f} s, analysis "
                   f"{t2 - t1:.2f} s; seeds {sizes[-1]['seeds']} (needed "
                   f"{sizes[-1]['needed']})", file=log, flush=True)
-        # A stage no point of the job has gets an empty table.
-        for stage, rows in tables.items():
-            write_csv(os.path.join(out, f"{stage}.csv"), rows)
-        write_csv(os.path.join(out, "clustering.csv"), clustering)
         write_csv(os.path.join(out, "seeds.csv"), sizes)
         end = time.perf_counter()
         work = sum(t["simulate_s"] + t["analyse_s"] for t in timing)
         # The job's own cost: imports and compilation, then writing the tables.
         timing.append(dict(scene="(job)", n_disks=0, collisions=0, simulate_s=0.0,
                            analyse_s=0.0, overhead_s=(ready - START) + (end - ready - work)))
-        write_csv(os.path.join(out, "timing.csv"), timing)
+        write_job_tables(out, analysed, timing)
         print(f"imports and compilation {ready - START:.2f} s; points {work:.2f} s; rest "
               f"{end - ready - work:.2f} s", file=log)
 

@@ -21,7 +21,8 @@ from contextlib import redirect_stdout
 from edmd.pipeline.files import read_table, rows_by, write_csv
 from edmd.pipeline.precision import collisions_to_drop, cooling_lengths, equal_cooling_factor
 from edmd.pipeline.scenes import run_spec, scene_info
-from edmd.pipeline.sweep_runs import STAGES, analyse_point, mean_log_energy, simulate_seeds
+from edmd.pipeline.sweep_runs import (analyse_point, mean_log_energy, simulate_seeds,
+                                      write_job_tables)
 from script_common import as_list
 
 # The probes hold about this many disks in all. Once clustered, ln E varies from seed to seed
@@ -84,7 +85,6 @@ def main(snakemake):
         point = dict(spec=run_spec(scene), info=scene_info(name, scene),
                      observables=sorted(scene["observables"]), elastic=False,
                      analysis=analysis, seeds=seeds_of(scene, seeds))
-        tables = {stage: [] for stage in STAGES}
         scratch = tempfile.mkdtemp(prefix=f"edmd-{name}.")
         try:
             files, collisions = simulate_seeds(point, point["seeds"],
@@ -94,13 +94,8 @@ def main(snakemake):
             t3 = time.perf_counter()
         finally:
             shutil.rmtree(scratch, ignore_errors=True)
-        for stage, row in rows.items():
-            tables[stage].append(row)
-        for stage, rows_ in tables.items():
-            write_csv(os.path.join(out, f"{stage}.csv"), rows_)
-        write_csv(os.path.join(out, "clustering.csv"), [cluster] if cluster else [])
         # The probes count as simulation.
-        write_csv(os.path.join(out, "timing.csv"), [dict(
+        write_job_tables(out, [(rows, cluster)], [dict(
             scene=name, n_disks=scene["lx"] * scene["ly"], collisions=collisions,
             simulate_s=t2 - t0, analyse_s=t3 - t2, overhead_s=0.0)])
         write_csv(os.path.join(out, "cooling.csv"), [dict(

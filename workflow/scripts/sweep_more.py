@@ -15,14 +15,14 @@ import tempfile
 import time
 from contextlib import redirect_stdout
 
-from edmd.pipeline.files import read_table, write_csv
+from edmd.pipeline.files import read_table
 from edmd.pipeline.precision import ensemble_size
 from edmd.pipeline.sweep_runs import (
-    STAGES,
     analyse_point,
     errors_of,
     own_measures,
     simulate_seeds,
+    write_job_tables,
 )
 
 
@@ -31,8 +31,7 @@ def main(snakemake):
     first = snakemake.input.job
     out = snakemake.output.job
     os.makedirs(out, exist_ok=True)
-    tables = {name: [] for name in STAGES}
-    clustering, timing = [], []
+    analysed, timing = [], []
     with open(snakemake.log[0], "w") as log, redirect_stdout(log):
         for size in read_table(os.path.join(first, "seeds.csv")):
             scene, n, done = size["scene"], int(size["seeds"]), int(size["first_round"])
@@ -65,18 +64,12 @@ def main(snakemake):
                     n = size["seeds"]
             finally:
                 shutil.rmtree(scratch, ignore_errors=True)
-            for stage, row in rows.items():
-                tables[stage].append(row)
-            if cluster:
-                clustering.append(cluster)
+            analysed.append((rows, cluster))
             timing.append(dict(scene=scene, n_disks=info["n_disks"], collisions=collisions,
                                simulate_s=simulate_s, analyse_s=analyse_s, overhead_s=0.0))
             print(f"{scene}: {n} seeds ({n - done} more, {collisions} collisions; needed "
                   f"{size['needed']})", flush=True)
-        for stage, rows in tables.items():
-            write_csv(os.path.join(out, f"{stage}.csv"), rows)
-        write_csv(os.path.join(out, "clustering.csv"), clustering)
-        write_csv(os.path.join(out, "timing.csv"), timing)
+        write_job_tables(out, analysed, timing)
 
 
 if "snakemake" in globals():

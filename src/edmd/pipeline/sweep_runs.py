@@ -66,6 +66,25 @@ def analyse_point(point: dict, files, scratch: str, disks_per_cell: int):
     return {k: v for k, v in out.items() if k != "clustering"}, out.get("clustering")
 
 
+def write_job_tables(out: str, analysed, timing) -> None:
+    """A sweep job's folder: <stage>.csv for every stage (a stage no point has gets an
+    empty table), clustering.csv and timing.csv, from each point's (rows, clustering row)
+    as analyse_point gives them."""
+    from edmd.pipeline.files import write_csv
+
+    tables = {name: [] for name in STAGES}
+    clustering = []
+    for rows, cluster in analysed:
+        for stage, row in rows.items():
+            tables[stage].append(row)
+        if cluster:
+            clustering.append(cluster)
+    for stage, rows in tables.items():
+        write_csv(os.path.join(out, f"{stage}.csv"), rows)
+    write_csv(os.path.join(out, "clustering.csv"), clustering)
+    write_csv(os.path.join(out, "timing.csv"), timing)
+
+
 def mean_log_energy(point: dict, seeds, collisions: int):
     """(n, ensemble-mean ln E(n) - ln E(0)) over `collisions` collisions of the point's run
     for these seeds, recording the energy only (the probes of the runs at equal cooling)."""
