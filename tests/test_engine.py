@@ -422,6 +422,65 @@ def test_every_neighbour_search_matches_brute_force(search, shell, boundary, eta
         assert sim.counters()["list_rebuilds"] > 0 or shell > 0.5
 
 
+@pytest.mark.parametrize("search,eta", [("strip", 0.05), ("lists", 0.72)])
+@pytest.mark.parametrize("boundary", ["walls", "periodic"])
+def test_pair_prediction_equals_two_predictions(search, eta, boundary):
+    """After a collision the event loop predicts both disks in one pass
+    (kernels.predict_strip_pair, predict_listed_pair): for pairs sharing a cell (the
+    strip's one gathered block), in different cells and on the periodic seam, in a mixed
+    state, it leaves the disks' records, event times and strip candidates bit for bit as
+    two predictions do."""
+    from edmd.sim import kernels as K
+    from edmd.sim.engine import Simulation
+
+    if search == "lists":
+        phi = (math.sqrt(math.pi / (2 * math.sqrt(3) * eta)) if boundary == "periodic"
+               else 1.1)
+        spec = RunSpec(geometry="tight", lx=16, ly=16, phi=phi, boundary=boundary,
+                       tangential_restitution=1.0, collisions=3000, seed=5)
+    else:
+        spec = RunSpec(geometry="random", n_disks=400, area_fraction=eta, boundary=boundary,
+                       tangential_restitution=1.0, collisions=3000, seed=5)
+    pos, vel, w, h = geometry.initial_state(spec)
+    sim = Simulation(spec, pos, vel, w, h, search=search)
+    assert sim.neighbour_search == search
+    sim.start()
+    sim.run_to(spec.collisions)
+    t = sim.clock[K.C_TIME]
+    for i in range(sim.n):  # every disk at the present time, as the loop's two are
+        K.advance(sim.disks, i, t)
+    geo = K.geometry_of(sim.pack(K.Space))
+    d = sim.disks
+    if search == "lists":
+        pairs = [(i, int(sim.lists[i, 1] & K.LIST_INDEX_MASK)) for i in range(0, sim.n, 3)]
+    else:
+        cell = d["cy"].astype(int) * geo.ncx + d["cx"]
+        pairs = [(i, j) for i in range(sim.n) for j in range(i + 1, sim.n)
+                 if abs(d["cx"][i] - d["cx"][j]) <= 1 and abs(d["cy"][i] - d["cy"][j]) <= 1]
+        shared = sum(cell[i] == cell[j] for i, j in pairs)
+        assert shared >= 10 and len(pairs) - shared >= 10
+    found = 0  # predicted collisions (not only exits)
+    for i, j in pairs:
+        copies = []
+        for joint in (False, True):
+            disks, etime = d.copy(), sim.event_times.copy()
+            cand = sim.candidate.copy()
+            if search == "lists" and joint:
+                K.predict_listed_pair(i, j, t, disks, etime, geo, sim.lists, sim.centre)
+            elif search == "lists":
+                for k in (i, j):
+                    K.predict_listed(k, t, disks, etime, geo, sim.lists, sim.centre)
+            elif joint:
+                K.predict_strip_pair(i, j, t, disks, etime, sim.cells, sim.near, geo, cand)
+            else:
+                for k in (i, j):
+                    K.predict(k, t, disks, etime, sim.cells, sim.near, geo, cand)
+            copies.append((disks.tobytes(), etime.tobytes(), cand.tobytes()))
+        assert copies[0] == copies[1], (i, j)
+        found += (disks["kind"][[i, j]] == K.COLLISION).sum()
+    assert found >= 10
+
+
 @pytest.mark.parametrize("search", ["block", "lists"])
 def test_dense_equation_of_state_with_each_neighbour_search(search):
     """Area fraction 0.68 (periodic elastic, N = 256, melted from the lattice): each search

@@ -327,14 +327,13 @@ def pair_time(dx, dy, dvx, dvy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, kind, partner):
-    """Earliest collision with the members of the 3x3 block around cell (cx, cy), no
-    periodic image involved (cells beyond a wall are skipped). The members are first
-    gathered into `near`, the first 4 slots of each cell's row copied whole and the fill
-    advanced by its count, so the only data-dependent loop exit is the last one. Cells
-    wider than 2 sqrt(2) a have more slots but, in a gas dilute enough for them, rarely
-    more than 4 members: any further ones follow in a second pass (a per-row loop for
-    them made a prediction 8% slower)."""
+def gather_block(cells, near, cx, cy, ncx, ncy):
+    """Copy the members of the 3x3 block around cell (cx, cy) into `near` (cells beyond a
+    wall are skipped) and return their number: the first 4 slots of each cell's row copied
+    whole and the fill advanced by its count, so the only data-dependent loop exit is the
+    last one. Cells wider than 2 sqrt(2) a have more slots but, in a gas dilute enough for
+    them, rarely more than 4 members: any further ones follow in a second pass (a per-row
+    loop for them made a prediction 8% slower)."""
     nb = 0
     if cells.shape[1] == 5:  # 4 slots (cells narrower than 2 sqrt(2) a): the whole row
         for ky in range(max(cy - 1, 0), min(cy + 2, ncy)):
@@ -360,6 +359,14 @@ def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, ki
                     for s in range(4, cells[row, 0]):
                         near[nb] = cells[row, 1 + s]
                         nb += 1
+    return nb
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, kind, partner):
+    """Earliest collision with the members of the 3x3 block around cell (cx, cy), no
+    periodic image involved (cells beyond a wall are skipped)."""
+    nb = gather_block(cells, near, cx, cy, ncx, ncy)
     if d.shape[0] >= PREFETCH_FROM_N:
         for k in range(nb):
             prefetch(d, near[k])
@@ -480,6 +487,48 @@ def predict(i, t, d, etime, cells, near, geo, cand):
     else:
         cb, ck, cp = nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy,
                                       cb, ck, cp)
+    store_block_event(i, t, best, kind, partner, cb, ck, cp, strip, d, etime, cand)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def predict_strip_pair(i, j, t, d, etime, cells, near, geo, cand):
+    """Strip scheme: predict for both disks of a collision. When they share a cell away
+    from the seam, their blocks are one: it is gathered once and each member's position
+    and velocity serve both disks (the same events, bit for bit, as two predictions)."""
+    cx = np.int64(d[i].cx)
+    cy = np.int64(d[i].cy)
+    ncx, ncy = geo.ncx, geo.ncy
+    seam = geo.periodic != 0 and (cx == 0 or cx == ncx - 1 or cy == 0 or cy == ncy - 1)
+    if seam or d[j].cx != cx or d[j].cy != cy:
+        predict(i, t, d, etime, cells, near, geo, cand)
+        predict(j, t, d, etime, cells, near, geo, cand)
+        return
+    bi, ki, pi = cell_exit(i, d, geo)
+    bj, kj, pj = cell_exit(j, d, geo)
+    xi, yi, vxi, vyi = d[i].x, d[i].y, d[i].vx, d[i].vy
+    xj, yj, vxj, vyj = d[j].x, d[j].y, d[j].vx, d[j].vy
+    ci, cpi = np.inf, i  # as predict's strip branch: collisions searched from inf
+    cj, cpj = np.inf, j
+    for k in range(gather_block(cells, near, cx, cy, ncx, ncy)):
+        m = near[k]
+        lag = t - d[m].t
+        xm = d[m].x + d[m].vx * lag
+        ym = d[m].y + d[m].vy * lag
+        dt = pair_time(xi - xm, yi - ym, vxi - d[m].vx, vyi - d[m].vy)
+        if dt < ci:
+            ci, cpi = dt, m
+        dt = pair_time(xj - xm, yj - ym, vxj - d[m].vx, vyj - d[m].vy)
+        if dt < cj:
+            cj, cpj = dt, m
+    store_block_event(i, t, bi, ki, pi, ci, COLLISION, cpi, True, d, etime, cand)
+    store_block_event(j, t, bj, kj, pj, cj, COLLISION, cpj, True, d, etime, cand)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def store_block_event(i, t, best, kind, partner, cb, ck, cp, strip, d, etime, cand):
+    """Disk i's event from its exits (best, kind, partner) and the block's result (cb, ck,
+    cp); with the strip scheme the collision is also kept in cand[i], and wins only if
+    strictly earlier than the exits."""
     if strip:
         cand[i].time = t + cb
         cand[i].partner = cp
@@ -488,8 +537,13 @@ def predict(i, t, d, etime, cells, near, geo, cand):
             best, kind, partner = cb, COLLISION, cp
     else:
         best, kind, partner = cb, ck, cp
+    store_event(i, t, best, kind, partner, d, etime)
 
-    etime[i] = t + best
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def store_event(i, t, dt, kind, partner, d, etime):
+    """Disk i's next event: `kind` with `partner` (disk or side) after dt."""
+    etime[i] = t + dt
     d[i].kind = kind
     d[i].partner = partner
     d[i].pcount = d[partner].count if kind == COLLISION else 0
@@ -832,22 +886,19 @@ def list_entry(j, sx, sy):
     return np.uint32(j | (((sx + 1) | ((sy + 1) << 2)) << LIST_SHIFT_BITS))
 
 
-# Called from the event loop itself (predict_any): called through predict, as a second call
-# with all of predict's arguments, a list prediction took twice as long; inlined into the
-# loop's four call sites it was no faster and slowed the cell schemes by 3-5%.
-@njit(cache=True, error_model="numpy", _nrt=False)
-def predict_listed(i, t, d, etime, geo, lists, centre):
-    """predict with neighbour lists: walls, the shell exit, the listed disks."""
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def listed_exits(i, d, geo, centre):
+    """(time, kind, side) of disk i's first wall hit (walled box) or exit from its shell."""
     x = d[i].x
     y = d[i].y
     vx = d[i].vx
     vy = d[i].vy
-    best, kind, partner = np.inf, NO_EVENT, -1
+    best, kind, side = np.inf, NO_EVENT, -1
     if geo.periodic == 0:
-        best, kind, partner = wall_time(x, vx, geo.width, LEFT, RIGHT)
-        dt, k, side = wall_time(y, vy, geo.height, BOTTOM, TOP)
+        best, kind, side = wall_time(x, vx, geo.width, LEFT, RIGHT)
+        dt, k, s = wall_time(y, vy, geo.height, BOTTOM, TOP)
         if dt < best:
-            best, kind, partner = dt, k, side
+            best, kind, side = dt, k, s
     # Leaving the shell: |r - c + v tau| = shell, the positive root (stable form); a disk a
     # hair outside by round-off leaves at once.
     ex = x - centre[i, 0]
@@ -860,24 +911,69 @@ def predict_listed(i, t, d, etime, geo, lists, centre):
     if c >= 0.0:
         tau = 0.0
     if a > 0.0 and tau < best:
-        best, kind, partner = tau, SHELL, -1
-    width, height = geo.width, geo.height
+        best, kind, side = tau, SHELL, -1
+    return best, kind, side
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def listed_time(e, t, x, y, vx, vy, d, width, height):
+    """(time, disk): when the disk at (x, y) moving at (vx, vy) at time t meets the disk of
+    list entry e (in the periodic image the entry names)."""
+    j = e & LIST_INDEX_MASK
+    code = e >> LIST_SHIFT_BITS
+    shift_x = np.float64(np.int64(code & 3) - 1) * width
+    shift_y = np.float64(np.int64(code >> 2) - 1) * height
+    lag = t - d[j].t
+    dx = x - (d[j].x + d[j].vx * lag + shift_x)
+    dy = y - (d[j].y + d[j].vy * lag + shift_y)
+    return pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy), j
+
+
+# Called from the event loop itself (predict_any): called through predict, as a second call
+# with all of predict's arguments, a list prediction took twice as long; inlined into the
+# loop's four call sites it was no faster and slowed the cell schemes by 3-5%.
+@njit(cache=True, error_model="numpy", _nrt=False)
+def predict_listed(i, t, d, etime, geo, lists, centre):
+    """predict with neighbour lists: walls, the shell exit, the listed disks."""
+    x, y, vx, vy = d[i].x, d[i].y, d[i].vx, d[i].vy
+    best, kind, partner = listed_exits(i, d, geo, centre)
     for k in range(1, lists[i, 0] + 1):
-        e = lists[i, k]
-        j = e & LIST_INDEX_MASK
-        code = e >> LIST_SHIFT_BITS
-        shift_x = np.float64(np.int64(code & 3) - 1) * width
-        shift_y = np.float64(np.int64(code >> 2) - 1) * height
-        lag = t - d[j].t
-        dx = x - (d[j].x + d[j].vx * lag + shift_x)
-        dy = y - (d[j].y + d[j].vy * lag + shift_y)
-        dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
+        dt, j = listed_time(lists[i, k], t, x, y, vx, vy, d, geo.width, geo.height)
         if dt < best:
             best, kind, partner = dt, COLLISION, j
-    etime[i] = t + best
-    d[i].kind = kind
-    d[i].partner = partner
-    d[i].pcount = d[partner].count if kind == COLLISION else 0
+    store_event(i, t, best, kind, partner, d, etime)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def predict_listed_pair(i, j, t, d, etime, geo, lists, centre):
+    """predict_listed for both disks of a collision, their lists walked side by side: two
+    independent chains of roots keep the pipelines fuller than one after the other (the
+    same events, bit for bit)."""
+    width, height = geo.width, geo.height
+    xi, yi, vxi, vyi = d[i].x, d[i].y, d[i].vx, d[i].vy
+    xj, yj, vxj, vyj = d[j].x, d[j].y, d[j].vx, d[j].vy
+    bi, ki, pi = listed_exits(i, d, geo, centre)
+    bj, kj, pj = listed_exits(j, d, geo, centre)
+    mi = lists[i, 0]
+    mj = lists[j, 0]
+    both = min(mi, mj)
+    for k in range(1, both + 1):
+        dt, p = listed_time(lists[i, k], t, xi, yi, vxi, vyi, d, width, height)
+        if dt < bi:
+            bi, ki, pi = dt, COLLISION, p
+        dt, p = listed_time(lists[j, k], t, xj, yj, vxj, vyj, d, width, height)
+        if dt < bj:
+            bj, kj, pj = dt, COLLISION, p
+    for k in range(both + 1, mi + 1):
+        dt, p = listed_time(lists[i, k], t, xi, yi, vxi, vyi, d, width, height)
+        if dt < bi:
+            bi, ki, pi = dt, COLLISION, p
+    for k in range(both + 1, mj + 1):
+        dt, p = listed_time(lists[j, k], t, xj, yj, vxj, vyj, d, width, height)
+        if dt < bj:
+            bj, kj, pj = dt, COLLISION, p
+    store_event(i, t, bi, ki, pi, d, etime)
+    store_event(j, t, bj, kj, pj, d, etime)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -1517,16 +1613,22 @@ def run_segment(n_stop, state, space, queue, ledger, record):
             tally[T_CELL] += 1
         else:
             return stop(CELL_FULL, t, det, clock)
-        # A stale candidate would only come back as a stale event: predict in full now.
-        if kind == CELL and cand.shape[0] > 0 and (d[cand[i].partner].count
-                                                   == cand[i].pcount):
+        # The two disks of a collision in one pass with lists and the strip; a stale
+        # candidate would only come back as a stale event: predict in full now.
+        if kind == COLLISION and lists.shape[0] > 0:
+            predict_listed_pair(i, j, t, d, etime, geo, lists, centre)
+        elif kind == COLLISION and cand.shape[0] > 0:
+            predict_strip_pair(i, j, t, d, etime, cells, near, geo, cand)
+        elif kind == CELL and cand.shape[0] > 0 and (d[cand[i].partner].count
+                                                     == cand[i].pcount):
             predict_crossed(i, t, d, etime, cells, geo, cand, j)
         else:
             predict_any(i, t, d, etime, cells, near, geo, cand, lists, centre)
         if ahead:
             prefetch_third_wave(d, cells, w, cand.shape[0] > 0, geo.ncx, geo.ncy)
         if kind == COLLISION:
-            predict_any(j, t, d, etime, cells, near, geo, cand, lists, centre)
+            if lists.shape[0] == 0 and cand.shape[0] == 0:
+                predict(j, t, d, etime, cells, near, geo, cand)
             queue_update_pair(q, qslot, leaf_base, design, etime, i, j)
         else:
             queue_update(q, qslot, leaf_base, design, etime, i)
