@@ -481,6 +481,18 @@ def test_pair_prediction_equals_two_predictions(search, eta, boundary):
     assert found >= 10
 
 
+def test_fma_rounds_once():
+    """kernels.fma (the lists' pair test) rounds a * b + c once: (1 + 2^-30)(1 - 2^-30) - 1
+    is -2^-60 exactly, where the product rounded first gives 0."""
+    from numba import njit
+
+    from edmd.sim import kernels as K
+
+    a, b = 1.0 + 2.0 ** -30, 1.0 - 2.0 ** -30
+    assert njit(lambda a, b, c: K.fma(a, b, c))(a, b, -1.0) == -(2.0 ** -60)
+    assert a * b - 1.0 == 0.0
+
+
 @pytest.mark.parametrize("search", ["block", "lists"])
 def test_dense_equation_of_state_with_each_neighbour_search(search):
     """Area fraction 0.68 (periodic elastic, N = 256, melted from the lattice): each search

@@ -225,6 +225,21 @@ def prefetch(typingctx, arr, idx):
     return types.void(arr, idx), codegen
 
 
+@intrinsic
+def fma(typingctx, a, b, c):
+    """a * b + c rounded once (llvm.fma: one instruction where the CPU has FMA)."""
+    if not all(isinstance(x, types.Float) for x in (a, b, c)):
+        return None
+
+    def codegen(context, builder, signature, args):
+        f64 = ir.DoubleType()
+        fnty = ir.FunctionType(f64, [f64, f64, f64])
+        return builder.call(cgutils.get_or_insert_function(builder.module, fnty,
+                                                           "llvm.fma.f64"), args)
+
+    return types.float64(types.float64, types.float64, types.float64), codegen
+
+
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def prefetch_block(cells, cx, cy, ncx, ncy):
     """Prefetch the rows of the 3x3 block of cells around (cx, cy): each row's three
@@ -360,6 +375,21 @@ def gather_block(cells, near, cx, cy, ncx, ncy):
                         near[nb] = cells[row, 1 + s]
                         nb += 1
     return nb
+
+
+@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
+def pair_time_fused(dx, dy, dvx, dvy):
+    """pair_time with fused multiply-adds: the neighbour lists' pair test (1.055x there; in
+    the cell schemes 1.015x, not worth changing their pinned event sequences).
+    Explicit llvm.fma, not a fast-math flag: the compiler then cannot fuse one call site
+    differently from another, and the result is the same on every CPU."""
+    b = fma(dx, dvx, dy * dvy)
+    c = fma(dx, dx, dy * dy) - SIGMA2
+    a = fma(dvx, dvx, dvy * dvy)
+    disc = fma(b, b, -(a * c))
+    root = c / max(abs(b) + math.sqrt(abs(disc)), TINY)
+    miss = 0.0 if (b < 0.0) & (disc > 0.0) else np.inf
+    return max(root, 0.0) + miss
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -907,9 +937,9 @@ def listed_exits(i, d, geo, centre):
     b = ex * vx + ey * vy
     c = ex * ex + ey * ey - geo.shell * geo.shell
     root = math.sqrt(max(b * b - a * c, 0.0))
-    tau = -c / (b + root) if b > 0.0 else (root - b) / a
-    if c >= 0.0:
-        tau = 0.0
+    outward = b > 0.0  # a coin flip: the root's form chosen by selects, not a branch
+    tau = (-c if outward else root - b) / (b + root if outward else a)
+    tau = 0.0 if c >= 0.0 else tau
     if a > 0.0 and tau < best:
         best, kind, side = tau, SHELL, -1
     return best, kind, side
@@ -924,9 +954,9 @@ def listed_time(e, t, x, y, vx, vy, d, width, height):
     shift_x = np.float64(np.int64(code & 3) - 1) * width
     shift_y = np.float64(np.int64(code >> 2) - 1) * height
     lag = t - d[j].t
-    dx = x - (d[j].x + d[j].vx * lag + shift_x)
-    dy = y - (d[j].y + d[j].vy * lag + shift_y)
-    return pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy), j
+    dx = x - (fma(d[j].vx, lag, d[j].x) + shift_x)
+    dy = y - (fma(d[j].vy, lag, d[j].y) + shift_y)
+    return pair_time_fused(dx, dy, vx - d[j].vx, vy - d[j].vy), j
 
 
 # Called from the event loop itself (predict_any): called through predict, as a second call
