@@ -5,6 +5,7 @@ import math
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from numba import njit
 
 from edmd.sim import kernels as K
 
@@ -36,6 +37,11 @@ def test_rule_conserves_momentum_and_loses_the_stated_energy(ax, ay, bx, by, the
     assert math.isclose(g2 @ [nx, ny], -r * gn, abs_tol=1e-9 * (1 + abs(gn)))
 
 
+@njit
+def approach(dx, dy, dvx, dvy):
+    return K.fma(dx, dvx, dy * dvy)
+
+
 @settings(max_examples=400, deadline=None)
 @given(st.floats(2.0, 12.0), angle, st.floats(0.01, 5), st.floats(-1.2, 1.2),
        st.floats(-1e-9, 1e-6))
@@ -51,7 +57,7 @@ def test_contact_time_root(distance, theta, rel_speed, aim, gap):
     dvx = -rel_speed * math.cos(theta + tilt)
     dvy = -rel_speed * math.sin(theta + tilt)
     t = K.pair_time(dx, dy, dvx, dvy)
-    b = dx * dvx + dy * dvy
+    b = approach(dx, dy, dvx, dvy)  # as pair_time rounds it (fused)
     if b >= 0:
         assert t == math.inf  # receding pairs never collide
         return

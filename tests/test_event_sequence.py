@@ -2,9 +2,12 @@
 (disk-disk collisions, wall hits, cell crossings inside the box and across a periodic
 seam, stale predictions, renormalisations) with the TC model, pair recording and the
 observers, on the plain and the pipelined large-N path: their final states hash to the
-values the engine gave before the loop was restructured into helpers, with either queue
-design. A change to the order of events or to the arithmetic of a rule changes the hash;
-a change to prefetching or to how the state is passed cannot."""
+values pinned with either queue design. A change to the order of events or to the
+arithmetic of a rule changes the hash; a change to prefetching or to how the state is
+passed cannot. Pinned before the loop was restructured into helpers, and again when the
+pair test became fused multiply-adds (kernels.pair_time): the colliding pairs before and
+after that were the same for the first 14-36 collisions per disk of the small runs and all
+20000 of the large ones, until the dynamics amplified the round-off that parted them."""
 
 import hashlib
 import math
@@ -21,25 +24,25 @@ LARGE_SIDE = math.isqrt(K.PREFETCH_FROM_N) + 1  # the smallest lattice on the pi
 
 CASES = {
     "walls": (RunSpec(geometry="tight", phi=1.1, collisions=20000, record_pairs=True,
-                      segment_collisions=7000), "e7e48aa46c74"),
+                      segment_collisions=7000), "28831e542410"),
     "periodic": (RunSpec(geometry="random", n_disks=100, area_fraction=0.3,
                          boundary="periodic", collisions=20000, record_pairs=True),
-                 "ae4d018dcfcf"),
+                 "b92677bc3fad"),
     "tc_model": (RunSpec(geometry="tight", phi=1.1, normal_restitution=0.8,
                          tc_duration=0.1, collisions=20000, record_pairs=True),
-                 "c3a73cc477ec"),
+                 "a31b0a9cffb8"),
     "observers": (RunSpec(geometry="tight", phi=1.1, collisions=5000, count_walls=True,
                           snapshot_every=500, trace_every=10, trace_disks=[0, 100],
-                          segment_collisions=2000), "dda9fdb1893b"),
+                          segment_collisions=2000), "1de1d954fd08"),
     "pipelined": (RunSpec(geometry="tight", lx=LARGE_SIDE, ly=LARGE_SIDE, phi=1.1,
-                          collisions=20000, record_pairs=True), "8d2540874b1c"),
+                          collisions=20000, record_pairs=True), "f54d0939af46"),
     # A dilute elastic gas on the pipelined path: the strip scheme's crossings and their
-    # prefetches (pinned with the code before the strip's cells and candidates were
+    # prefetches (first pinned with the code before the strip's cells and candidates were
     # prefetched, in the cells it had then: CELL_SIDE).
     "pipelined_strip": (RunSpec(geometry="random", n_disks=LARGE_SIDE ** 2,
                                 area_fraction=0.05, boundary="periodic",
                                 tangential_restitution=1.0, normal_restitution=1.0,
-                                collisions=20000, record_pairs=True), "b0ab2f31e859"),
+                                collisions=20000, record_pairs=True), "9bdd4343f57e"),
 }
 
 

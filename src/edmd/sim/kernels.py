@@ -331,11 +331,15 @@ def pair_time(dx, dy, dvx, dvy):
     half the time, so the root is computed for every pair (with a denominator that is never
     0) and a miss adds inf; written as arithmetic so the compiler cannot turn it back into
     branches. For hits (b < 0, D > 0) this is bit for bit the root above, or 0 if c <= 0.
+
+    The sums of products are fused multiply-adds (kernels.fma: rounded once, the same on
+    every CPU), as are the neighbours' moves to now at the call sites: 1.055x with the
+    lists at 0.72, 1.015-1.017x with cells.
     """
-    b = dx * dvx + dy * dvy
-    c = dx * dx + dy * dy - SIGMA2
-    a = dvx * dvx + dvy * dvy
-    disc = b * b - a * c
+    b = fma(dx, dvx, dy * dvy)
+    c = fma(dx, dx, dy * dy) - SIGMA2
+    a = fma(dvx, dvx, dvy * dvy)
+    disc = fma(b, b, -(a * c))
     root = c / max(abs(b) + math.sqrt(abs(disc)), TINY)
     miss = 0.0 if (b < 0.0) & (disc > 0.0) else np.inf
     return max(root, 0.0) + miss
@@ -378,21 +382,6 @@ def gather_block(cells, near, cx, cy, ncx, ncy):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def pair_time_fused(dx, dy, dvx, dvy):
-    """pair_time with fused multiply-adds: the neighbour lists' pair test (1.055x there; in
-    the cell schemes 1.015x, not worth changing their pinned event sequences).
-    Explicit llvm.fma, not a fast-math flag: the compiler then cannot fuse one call site
-    differently from another, and the result is the same on every CPU."""
-    b = fma(dx, dvx, dy * dvy)
-    c = fma(dx, dx, dy * dy) - SIGMA2
-    a = fma(dvx, dvx, dvy * dvy)
-    disc = fma(b, b, -(a * c))
-    root = c / max(abs(b) + math.sqrt(abs(disc)), TINY)
-    miss = 0.0 if (b < 0.0) & (disc > 0.0) else np.inf
-    return max(root, 0.0) + miss
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
 def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, kind, partner):
     """Earliest collision with the members of the 3x3 block around cell (cx, cy), no
     periodic image involved (cells beyond a wall are skipped)."""
@@ -404,8 +393,8 @@ def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, ki
     for k in range(nb):
         j = near[k]
         lag = t - d[j].t
-        dx = x - (d[j].x + d[j].vx * lag)
-        dy = y - (d[j].y + d[j].vy * lag)
+        dx = x - fma(d[j].vx, lag, d[j].x)
+        dy = y - fma(d[j].vy, lag, d[j].y)
         dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
         if dt < best:
             best, kind, partner = dt, COLLISION, j
@@ -437,8 +426,8 @@ def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx
                 j = cells[row, s]
                 if j != i:
                     lag = t - d[j].t
-                    dx = x - (d[j].x + d[j].vx * lag + shift_x)
-                    dy = y - (d[j].y + d[j].vy * lag + shift_y)
+                    dx = x - (fma(d[j].vx, lag, d[j].x) + shift_x)
+                    dy = y - (fma(d[j].vy, lag, d[j].y) + shift_y)
                     dt = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
                     if dt < best:
                         best, kind, partner = dt, COLLISION, j
@@ -542,8 +531,8 @@ def predict_strip_pair(i, j, t, d, etime, cells, near, geo, cand):
     for k in range(gather_block(cells, near, cx, cy, ncx, ncy)):
         m = near[k]
         lag = t - d[m].t
-        xm = d[m].x + d[m].vx * lag
-        ym = d[m].y + d[m].vy * lag
+        xm = fma(d[m].vx, lag, d[m].x)
+        ym = fma(d[m].vy, lag, d[m].y)
         dt = pair_time(xi - xm, yi - ym, vxi - d[m].vx, vyi - d[m].vy)
         if dt < ci:
             ci, cpi = dt, m
@@ -629,8 +618,8 @@ def predict_crossed(i, t, d, etime, cells, geo, cand, side):
             for s in range(1, cells[row, 0] + 1):
                 j = cells[row, s]
                 lag = t - d[j].t
-                dx = x - (d[j].x + d[j].vx * lag + shift_x)
-                dy = y - (d[j].y + d[j].vy * lag + shift_y)
+                dx = x - (fma(d[j].vx, lag, d[j].x) + shift_x)
+                dy = y - (fma(d[j].vy, lag, d[j].y) + shift_y)
                 dtc = pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy)
                 if dtc < cb:
                     cb, cp = dtc, j
@@ -956,7 +945,7 @@ def listed_time(e, t, x, y, vx, vy, d, width, height):
     lag = t - d[j].t
     dx = x - (fma(d[j].vx, lag, d[j].x) + shift_x)
     dy = y - (fma(d[j].vy, lag, d[j].y) + shift_y)
-    return pair_time_fused(dx, dy, vx - d[j].vx, vy - d[j].vy), j
+    return pair_time(dx, dy, vx - d[j].vx, vy - d[j].vy), j
 
 
 # Called from the event loop itself (predict_any): called through predict, as a second call
