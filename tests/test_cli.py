@@ -159,6 +159,7 @@ def test_a_file_too_large_to_load_is_refused_as_too_large_with_its_size(tmp_path
     with pytest.raises(io.RunFileTooLarge):
         io.read_datasets(path, ["initial/positions", "final/positions", "energy/log_E"])
     assert io.read_datasets(path, ["initial/positions"])["initial/positions"].shape == (256, 2)
-    assert cli.main(["info", str(path)]) == 1
-    err = capsys.readouterr().err.strip()
-    assert err.startswith(f"edmd info: error: {path}: too large to load") and "\n" not in err
+    # `edmd info` loads no arrays: it summarises the file all the same.
+    assert cli.main(["info", str(path)]) == 0
+    out = capsys.readouterr()
+    assert out.err == "" and "steps 1000000000000" in out.out and "counters {" in out.out

@@ -188,17 +188,18 @@ def _resume_hint(checkpoint, short=False) -> str:
 
 
 def cmd_info(args) -> int:
-    from edmd.sim.runfile import RunFileError, read_run
+    from edmd.sim.runfile import RunFileError, read_summary
 
     try:
-        run = read_run(args.path)
+        run = read_summary(args.path)  # no arrays loaded: any size of file
     except RunFileError as err:
         print(f"edmd info: error: {err}", file=sys.stderr)
         return 1
     s, a = run.spec, run.attrs
     lines = [f"{args.path}",
              f"  geometry {s.geometry}, boundary {s.boundary}, phi {s.phi}, N {run.n_disks}, "
-             f"area fraction {a['area_fraction']:.4f}, box {run.box_width:.4g} x {run.box_height:.4g}",
+             f"area fraction {a['area_fraction']:.4f}, "
+             f"box {float(a['box_width']):.4g} x {float(a['box_height']):.4g}",
              f"  e {s.tangential_restitution}, r {s.normal_restitution}, seed {s.seed}, "
              f"steps {s.collisions} ({'disk-disk + wall' if s.count_walls else 'disk-disk'})",
              (f"  rough disks that rotate: moment of inertia {s.moment_of_inertia} m a^2, "
@@ -208,17 +209,20 @@ def cmd_info(args) -> int:
              f"  wall time {a['wall_time_s']:.3f} s, {a['collisions_per_second']:,.0f} collisions/s, "
              f"edmd {a['edmd_version']}, commit {a.get('git_commit', 'unknown')}"]
     if run.log_E is not None:
-        n = (len(run.log_E) - 1) * run.energy_stride
-        eps = -(run.log_E[-1] - run.log_E[0]) / n if n else float("nan")
-        lines.append(f"  log E {run.log_E[0]:.6g} -> {run.log_E[-1]:.6g}, eps = {eps:.6g} per step")
+        first, last, samples = run.log_E
+        n = (samples - 1) * run.energy_stride
+        eps = -(last - first) / n if n else float("nan")
+        lines.append(f"  log E {first:.6g} -> {last:.6g}, eps = {eps:.6g} per step")
         if run.log_E_rot is not None:
-            lines.append(f"  log E_rot {run.log_E_rot[0]:.6g} -> {run.log_E_rot[-1]:.6g} "
+            first_rot, last_rot, _ = run.log_E_rot
+            lines.append(f"  log E_rot {first_rot:.6g} -> {last_rot:.6g} "
                          f"(rotational part; T_rot/T_tr at the end "
-                         f"{2 / math.expm1(run.log_E[-1] - run.log_E_rot[-1]):.4g})")
+                         f"{2 / math.expm1(last - last_rot):.4g})")
     for name in ("snapshots", "traces"):
         block = getattr(run, name)
         if block is not None:
-            lines.append(f"  {name}: {len(block.n_col)} at steps {block.n_col[0]}..{block.n_col[-1]}")
+            first, last, samples = block
+            lines.append(f"  {name}: {samples} at steps {first}..{last}")
     print("\n".join(lines))
     return 0
 

@@ -564,6 +564,45 @@ def read_datasets(path, datasets, attrs=()) -> dict:
     return out
 
 
+@dataclass
+class Summary:
+    """What `edmd info` prints, read without loading a run's arrays: the description, the
+    root attributes and counters, log E at the first and last sample (log_E: (first, last,
+    samples), log_E_rot alike; None without), and (samples, first step, last step) of the
+    snapshots and the traces."""
+    spec: RunSpec
+    attrs: dict
+    n_disks: int
+    counters: dict
+    energy_stride: int = 1
+    log_E: tuple | None = None
+    log_E_rot: tuple | None = None
+    snapshots: tuple | None = None
+    traces: tuple | None = None
+
+
+def read_summary(path) -> Summary:
+    """The Summary of one run file: a few elements of its datasets, whatever their size (a
+    run too large to load here still has one)."""
+    def ends(ds):
+        return (ds[0].item(), ds[-1].item(), len(ds)) if len(ds) else None
+
+    with open_run_file(path) as f:
+        a = dict(f.attrs)
+        out = Summary(spec=stored_spec(a["spec"]), attrs=a,
+                      n_disks=f["initial/positions"].shape[0],
+                      counters={k: int(v) for k, v in f["counters"].attrs.items()})
+        if "energy" in f:
+            out.energy_stride = int(f["energy"].attrs["stride"])
+            out.log_E = ends(f["energy/log_E"])
+            if "log_E_rot" in f["energy"]:
+                out.log_E_rot = ends(f["energy/log_E_rot"])
+        for name in ("snapshots", "traces"):
+            if name in f:
+                setattr(out, name, ends(f[name]["n_col"]))
+    return out
+
+
 def read_run(path) -> Run:
     """Read a whole run file; a missing, truncated or incomplete file raises RunFileError,
     one whose datasets do not fit into this machine's memory RunFileTooLarge."""
