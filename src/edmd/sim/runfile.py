@@ -567,9 +567,8 @@ def read_datasets(path, datasets, attrs=()) -> dict:
 @dataclass
 class Summary:
     """What `edmd info` prints, read without loading a run's arrays: the description, the
-    root attributes and counters, log E at the first and last sample (log_E: (first, last,
-    samples), log_E_rot alike; None without), and (samples, first step, last step) of the
-    snapshots and the traces."""
+    root attributes and counters, and (first, last, samples) of log E, of its rotational
+    part and of the snapshots' and traces' steps (None where the file has none)."""
     spec: RunSpec
     attrs: dict
     n_disks: int
