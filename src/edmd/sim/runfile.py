@@ -581,12 +581,17 @@ class Summary:
 
 
 def read_summary(path) -> Summary:
-    """The Summary of one run file: a few elements of its datasets, whatever their size (a
-    run too large to load here still has one)."""
+    """The Summary of one run file, whatever its size (a run too large to load here still
+    has one). Every chunk of every dataset is read once, one at a time, so that HDF5 checks
+    its Fletcher-32 sum: damage anywhere is refused as read_run refuses it."""
     def ends(ds):
         return (ds[0].item(), ds[-1].item(), len(ds)) if len(ds) else None
 
     with open_run_file(path) as f:
+        for name in _all_datasets(f):
+            ds = f[name]
+            for chunk in (ds.iter_chunks() if ds.chunks else [()]):
+                ds[chunk]
         a = dict(f.attrs)
         out = Summary(spec=stored_spec(a["spec"]), attrs=a,
                       n_disks=f["initial/positions"].shape[0],
