@@ -402,14 +402,16 @@ def nearest_in_block(t, x, y, vx, vy, d, cells, near, cx, cy, ncx, ncy, best, ki
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def periodic_image(k, nc, size):
-    """Cell index k (one beyond the grid at most) wrapped into 0..nc-1, and the shift by a
-    box length that puts that cell's disks beside cell k."""
-    if k < 0:
-        return k + nc, -size
-    if k >= nc:
-        return k - nc, size
-    return k, 0.0
+def neighbour_cell(k, nc, periodic):
+    """Cell index k (one beyond the grid at most) along one axis: its index in the grid,
+    the image (-1, 0, 1 box lengths) that puts it beside, and whether it exists (beyond a
+    wall it does not)."""
+    if periodic != 0:
+        if k < 0:
+            return k + nc, -1, True
+        if k >= nc:
+            return k - nc, 1, True
+    return k, 0, (k >= 0) & (k < nc)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
@@ -418,9 +420,11 @@ def nearest_across_seam(i, t, x, y, vx, vy, d, cells, cx, cy, width, height, ncx
     """The same for a disk in the outermost ring of cells of a periodic box: neighbour
     cells across the seam are periodic images, shifted by a box length."""
     for ddy in range(-1, 2):
-        ky, shift_y = periodic_image(cy + ddy, ncy, height)
+        ky, image_y, _ = neighbour_cell(cy + ddy, ncy, 1)
+        shift_y = image_y * height
         for ddx in range(-1, 2):
-            kx, shift_x = periodic_image(cx + ddx, ncx, width)
+            kx, image_x, _ = neighbour_cell(cx + ddx, ncx, 1)
+            shift_x = image_x * width
             row = ky * ncx + kx
             for s in range(1, cells[row, 0] + 1):
                 j = cells[row, s]
@@ -601,19 +605,15 @@ def predict_crossed(i, t, d, etime, cells, geo, cand, side):
     cb = np.inf
     cp = 0
     for ky in range(ky0, ky1 + 1):
-        if periodic != 0:
-            kyw, shift_y = periodic_image(ky, ncy, height)
-        elif ky < 0 or ky >= ncy:
+        kyw, image_y, inside = neighbour_cell(ky, ncy, periodic)
+        if not inside:
             continue
-        else:
-            kyw, shift_y = ky, 0.0
+        shift_y = image_y * height
         for kx in range(kx0, kx1 + 1):
-            if periodic != 0:
-                kxw, shift_x = periodic_image(kx, ncx, width)
-            elif kx < 0 or kx >= ncx:
+            kxw, image_x, inside = neighbour_cell(kx, ncx, periodic)
+            if not inside:
                 continue
-            else:
-                kxw, shift_x = kx, 0.0
+            shift_x = image_x * width
             row = kyw * ncx + kxw
             for s in range(1, cells[row, 0] + 1):
                 j = cells[row, s]
@@ -1013,19 +1013,6 @@ def list_remove(lists, j, i):
             lists[j, k] = lists[j, m]
             lists[j, 0] = m - 1
             return
-
-
-@njit(cache=True, error_model="numpy", _nrt=False, inline="always")
-def neighbour_cell(k, nc, periodic):
-    """Cell index k (one beyond the grid at most) along one axis: its index in the grid,
-    the image (-1, 0, 1 box lengths) that puts it beside, and whether it exists (beyond a
-    wall it does not)."""
-    if periodic != 0:
-        if k < 0:
-            return k + nc, -1, True
-        if k >= nc:
-            return k - nc, 1, True
-    return k, 0, (k >= 0) & (k < nc)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False, inline="always")
