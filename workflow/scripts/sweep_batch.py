@@ -74,7 +74,8 @@ def main(snakemake):
         write_csv(os.path.join(out, "seeds.csv"), sizes)
         end = time.perf_counter()
         work = sum(t["simulate_s"] + t["analyse_s"] for t in timing)
-        # The job's own cost: imports and compilation, then writing the tables.
+        # The job's own cost: imports and compilation, and what the points' timings leave
+        # out (the seeds table; the other tables are written after it is measured).
         timing.append(dict(scene="(job)", n_disks=0, collisions=0, simulate_s=0.0,
                            analyse_s=0.0, overhead_s=(ready - START) + (end - ready - work)))
         write_job_tables(out, analysed, timing)

@@ -68,9 +68,9 @@ ELASTIC_CELL_SIDE_FACTOR = 1.0
 # The size from which the event loop prefetches: kernels.PREFETCH_FROM_N (kept equal by a
 # test; not imported, so that what uses this module does not depend on the kernels).
 PIPELINED_FROM_N = 32768
-# From the size at which the event loop prefetches an event costs
-# its memory traffic more than its pair tests, and fewer, larger cells won: N = 65536 at
-# 0.05 +13%, N = 10^6 +2% at factor 1.3 (docs/performance.md, "The strip's misses").
+# From that size an event costs its memory traffic more than its pair tests, and fewer,
+# larger cells won: N = 65536 at 0.05 +13%, N = 10^6 +2% at factor 1.3 (docs/performance.md,
+# "The strip's misses").
 ELASTIC_CELL_SIDE_FACTOR_FAR = 1.3
 DILUTE_BELOW = 0.125
 
